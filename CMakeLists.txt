@@ -1,0 +1,58 @@
+# sheetflow: discrete-element model of sheet-flow sediment transport under waves.
+cmake_minimum_required(VERSION 3.25)
+project(sheetflow VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHEETFLOW_WERROR "Treat warnings as errors" OFF)
+option(SHEETFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHEETFLOW_BUILD_TESTS "Build the test suite" ON)
+option(SHEETFLOW_BUILD_BENCH "Build the benchmarks" ON)
+
+# Portable optimisation: x86-64-v2 runs on every x86-64 machine since ~2009.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=x86-64-v2)
+endif()
+
+add_library(sheetflow_warnings INTERFACE)
+target_compile_options(sheetflow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion)
+if(SHEETFLOW_WERROR)
+  target_compile_options(sheetflow_warnings INTERFACE -Werror)
+endif()
+if(SHEETFLOW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
+
+# The engine and everything but main(): one library, so tests and benchmarks link what the program runs.
+file(GLOB_RECURSE SHEETFLOW_SOURCES CONFIGURE_DEPENDS src/sheetflow/*.cpp)
+list(FILTER SHEETFLOW_SOURCES EXCLUDE REGEX ".*/app/main\\.cpp$")
+add_library(sheetflow_core STATIC ${SHEETFLOW_SOURCES})
+target_include_directories(sheetflow_core PUBLIC src)
+target_link_libraries(sheetflow_core PUBLIC tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX
+                      PRIVATE sheetflow_warnings)
+target_compile_definitions(sheetflow_core PUBLIC SHEETFLOW_VERSION="${PROJECT_VERSION}"
+                           SHEETFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(sheetflow src/sheetflow/app/main.cpp)
+target_link_libraries(sheetflow PRIVATE sheetflow_core sheetflow_warnings)
+
+if(SHEETFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHEETFLOW_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+# Benchmarks: throughput of the engine on dense settled beds (see docs/PERFORMANCE.md).
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+if(BENCH_SOURCES)
+  add_executable(sheetflow_bench ${BENCH_SOURCES})
+  target_link_libraries(sheetflow_bench PRIVATE sheetflow_core sheetflow_warnings benchmark::benchmark)
+endif()

@@ -1,0 +1,12 @@
+// Registration of the `sheetflow` subcommands; each lives in its own file in app/.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace sheetflow::app {
+
+// Each adds its subcommand to `cli`; the callback runs the command and returns through the process exit code.
+void add_shape_command(CLI::App& cli);
+void add_run_command(CLI::App& cli);
+
+}  // namespace sheetflow::app

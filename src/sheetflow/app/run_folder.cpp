@@ -1,0 +1,54 @@
+// Run-folder preparation and the same-case check.
+#include "sheetflow/app/run_folder.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sheetflow/io/atomic_file.hpp"
+
+namespace sheetflow::app {
+
+namespace {
+
+// The resolved case without its comment lines (which name the program version).
+std::string case_body(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (line.rfind('#', 0) != 0) out += line + "\n";
+  return out;
+}
+
+}  // namespace
+
+void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
+  write_file_atomically(path.string(), text);
+}
+
+std::filesystem::path prepare_run_folder(const std::string& dir, const std::string& resolved, bool overwrite) {
+  namespace fs = std::filesystem;
+  const fs::path p(dir);
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec) throw std::runtime_error("output folder " + dir + " cannot be created: " + ec.message());
+  const fs::path previous = p / "case.resolved.toml";
+  if (fs::exists(previous) && !overwrite) {
+    std::ifstream in(previous);
+    std::ostringstream old;
+    old << in.rdbuf();
+    if (case_body(old.str()) != case_body(resolved)) {
+      throw std::runtime_error("output folder " + dir +
+                               " already holds a run of a different case; choose another folder with --output, "
+                               "or pass --overwrite to replace it");
+    }
+  }
+  try {
+    write_text_atomically(previous, resolved);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("output folder " + dir + " is not writable: " + e.what());
+  }
+  return p;
+}
+
+}  // namespace sheetflow::app

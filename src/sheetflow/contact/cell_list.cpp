@@ -1,0 +1,57 @@
+// Counting-sort binning of balls into cells; no allocation once sized.
+#include "sheetflow/contact/cell_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace sheetflow {
+
+void CellList::configure(const Box& box, double min_cell_size) {
+  const double len[3] = {box.length_x(), box.length_y(), box.hi.z - box.lo.z};
+  for (int d = 0; d < 3; ++d) {
+    n_[d] = std::max(1, static_cast<int>(std::floor(len[d] / min_cell_size)));
+    if (d < 2 && n_[d] < 3) {
+      std::ostringstream m;
+      m << "domain too small for the neighbour search: the periodic length in " << (d == 0 ? 'x' : 'y') << " ("
+        << len[d] << " m) must be at least 3 interaction ranges (3 x " << min_cell_size
+        << " m = largest ball diameter + skin). Enlarge the domain or use smaller grains.";
+      throw std::invalid_argument(m.str());
+    }
+    n_[d] = std::min(n_[d], 512);
+    inv_size_[d] = n_[d] / len[d];
+  }
+  start_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 1, 0);
+}
+
+int CellList::cell_of(const Box& box, const Vec3& p) const {
+  const Vec3 w = box.wrap(p);
+  const int ix = std::clamp(static_cast<int>((w.x - box.lo.x) * inv_size_[0]), 0, n_[0] - 1);
+  const int iy = std::clamp(static_cast<int>((w.y - box.lo.y) * inv_size_[1]), 0, n_[1] - 1);
+  // z is not periodic: balls outside the box go to the end cells, which keeps neighbours adjacent.
+  const double fz = std::clamp((p.z - box.lo.z) * inv_size_[2], 0.0, static_cast<double>(n_[2] - 1));
+  return cell_index(ix, iy, static_cast<int>(fz));
+}
+
+void CellList::coords(int c, int& ix, int& iy, int& iz) const {
+  ix = c % n_[0];
+  iy = (c / n_[0]) % n_[1];
+  iz = c / (n_[0] * n_[1]);
+}
+
+void CellList::bin(const Box& box, const std::vector<Vec3>& positions) {
+  const std::size_t n = positions.size();
+  cell_.resize(n);
+  items_.resize(n);
+  std::fill(start_.begin(), start_.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell_[i] = cell_of(box, positions[i]);
+    ++start_[static_cast<std::size_t>(cell_[i]) + 1];
+  }
+  for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  next_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) items_[next_[static_cast<std::size_t>(cell_[i])]++] = static_cast<std::uint32_t>(i);
+}
+
+}  // namespace sheetflow

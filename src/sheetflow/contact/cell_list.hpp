@@ -1,0 +1,36 @@
+// Uniform cell grid over the box (periodic in x and y, clamped in z) binning balls by centre.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sheetflow/world/world.hpp"
+
+namespace sheetflow {
+
+class CellList {
+ public:
+  // Cells are at least min_cell_size (m) on a side. Throws std::invalid_argument if a periodic length
+  // holds fewer than 3 cells (the minimum image would then be ambiguous).
+  void configure(const Box& box, double min_cell_size);
+  void bin(const Box& box, const std::vector<Vec3>& positions);
+
+  int nx() const { return n_[0]; }
+  int ny() const { return n_[1]; }
+  int nz() const { return n_[2]; }
+  int cell_of(const Box& box, const Vec3& p) const;
+  int cell_index(int ix, int iy, int iz) const { return (iz * n_[1] + iy) * n_[0] + ix; }
+  // Balls of cell c are items()[start(c) .. start(c+1)).
+  std::uint32_t start(int c) const { return start_[static_cast<std::size_t>(c)]; }
+  const std::vector<std::uint32_t>& items() const { return items_; }
+  // Cell coordinates of cell c.
+  void coords(int c, int& ix, int& iy, int& iz) const;
+
+ private:
+  int n_[3] = {1, 1, 1};
+  double inv_size_[3] = {1.0, 1.0, 1.0};
+  std::vector<std::uint32_t> start_, items_, next_;
+  std::vector<int> cell_;
+};
+
+}  // namespace sheetflow

@@ -1,0 +1,133 @@
+// The one generic contact loop: ball pairs and ball-wall contacts evaluated by any contact-law evaluator
+// (a template parameter, inlined: no per-contact virtual call). SPEC §3.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/world/world.hpp"
+
+namespace sheetflow {
+
+struct ContactOptions {
+  bool hidden_cap_filter = true;  // drop contacts on caps hidden inside the sibling ball (SPEC §3 [choice])
+};
+
+struct ContactStats {
+  std::uint64_t contacts = 0;        // active ball-ball and ball-wall contacts
+  std::uint64_t wall_contacts = 0;   // of which with walls
+  std::uint64_t hidden_dropped = 0;  // overlaps dropped by the hidden-cap filter
+  std::uint64_t mobile_ends = 0;     // contacts counted once per mobile body they touch (coordination)
+  double max_overlap_ratio = 0.0;    // largest overlap / diameter of the smaller ball
+  double max_overlap_m = 0.0;
+  std::uint32_t max_overlap_ball = 0;
+};
+
+// Tangential-spring history of every (ball, wall) pair, wall-major.
+struct WallHistory {
+  std::vector<Vec3> spring;
+  void resize(std::size_t walls, std::size_t balls) { spring.assign(walls * balls, Vec3{}); }
+};
+
+namespace detail {
+
+// Is the contact point (arm from the body's CM) on the visible part of ball k?
+inline bool on_visible_cap(const World& w, std::uint32_t k, std::uint32_t body, const Vec3& arm) {
+  const int side = w.balls.cap_side[k];
+  return side == 0 || side * (dot(w.bodies.axis[body], arm) - w.balls.cap_plane[k]) >= 0.0;
+}
+
+inline void track_overlap(ContactStats& s, double overlap, double diameter, std::uint32_t ball) {
+  const double r = overlap / diameter;
+  if (r > s.max_overlap_ratio) {
+    s.max_overlap_ratio = r;
+    s.max_overlap_m = overlap;
+    s.max_overlap_ball = ball;
+  }
+}
+
+}  // namespace detail
+
+// Adds contact forces and torques (about each body's CM) into bodies.force / bodies.torque.
+template <class Law>
+ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
+                                const ContactOptions& opt, double dt) {
+  ContactStats stats;
+  auto& bodies = w.bodies;
+  const auto& balls = w.balls;
+  const auto& first = list.first();
+  const auto& second = list.second();
+  auto& springs = list.springs();
+
+  for (std::size_t p = 0; p < first.size(); ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    const Vec3 d = w.box.minimum_image(balls.position[j] - balls.position[i]);
+    const double ri = balls.radius[i], rj = balls.radius[j];
+    const double dist2 = norm2(d), reach = ri + rj;
+    if (dist2 >= reach * reach) {
+      springs[p] = Vec3{};
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const double overlap = reach - dist;
+    const Vec3 n = d / dist;
+    const std::uint32_t bi = balls.body[i], bj = balls.body[j];
+    // Contact point at the middle of the overlap; arms from each body's CM.
+    const Vec3 arm_i = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
+    const Vec3 arm_j = (balls.position[j] - bodies.position[bj]) - (rj - 0.5 * overlap) * n;
+    if (opt.hidden_cap_filter &&
+        !(detail::on_visible_cap(w, i, bi, arm_i) && detail::on_visible_cap(w, j, bj, arm_j))) {
+      springs[p] = Vec3{};
+      ++stats.hidden_dropped;
+      continue;
+    }
+    const Vec3 vc = (bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm_i)) -
+                    (bodies.velocity[bj] + cross(bodies.angular_velocity[bj], arm_j));
+    const double m_eff = 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]);
+    const Vec3 f = law.force(overlap, n, vc, m_eff, springs[p], dt);
+    bodies.force[bi] += f;
+    bodies.torque[bi] += cross(arm_i, f);
+    bodies.force[bj] -= f;
+    bodies.torque[bj] -= cross(arm_j, f);
+    ++stats.contacts;
+    stats.mobile_ends += (bodies.inv_mass[bi] != 0.0) + (bodies.inv_mass[bj] != 0.0);
+    detail::track_overlap(stats, overlap, 2.0 * std::min(ri, rj), i);
+  }
+
+  const std::size_t nb = balls.size();
+  for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
+    const Wall& wall = w.walls[wi];
+    Vec3* wall_springs = wall_history.spring.data() + wi * nb;
+    for (std::uint32_t i = 0; i < nb; ++i) {
+      const std::uint32_t bi = balls.body[i];
+      if (bodies.inv_mass[bi] == 0.0) continue;
+      const double ri = balls.radius[i];
+      const double gap = dot(balls.position[i] - wall.point, wall.normal);
+      if (gap >= ri) {
+        wall_springs[i] = Vec3{};
+        continue;
+      }
+      const double overlap = ri - gap;
+      const Vec3 n = -wall.normal;  // from the ball into the wall
+      const Vec3 arm = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
+      if (opt.hidden_cap_filter && !detail::on_visible_cap(w, i, bi, arm)) {
+        wall_springs[i] = Vec3{};
+        ++stats.hidden_dropped;
+        continue;
+      }
+      const Vec3 vc = bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm);
+      const Vec3 f = law.force(overlap, n, vc, bodies.mass[bi], wall_springs[i], dt);
+      bodies.force[bi] += f;
+      bodies.torque[bi] += cross(arm, f);
+      ++stats.contacts;
+      ++stats.wall_contacts;
+      ++stats.mobile_ends;
+      detail::track_overlap(stats, overlap, 2.0 * ri, i);
+    }
+  }
+  return stats;
+}
+
+}  // namespace sheetflow

@@ -1,0 +1,66 @@
+// Linear spring-dashpot normal force with a Coulomb-capped tangential spring (Cundall & Strack 1979; SPEC §3).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "sheetflow/dynamics/time_step.hpp"
+#include "sheetflow/math/vec3.hpp"
+
+namespace sheetflow {
+
+struct LinearSpringDashpotParams {
+  double normal_stiffness = 9.0e3;        // k_n, N/m
+  double tangential_stiffness = 0.0;      // k_t, N/m; <= 0 means (2/7) k_n
+  double restitution = 0.8;               // e, normal coefficient of restitution
+  double friction = 0.5;                  // mu, Coulomb coefficient
+  double tangential_damping_ratio = 0.5;  // gamma_t / gamma_n
+};
+
+// Evaluator: from overlap, normal, contact-point velocity and spring history to the force on body a.
+// The same evaluator serves ball pairs, walls and fixed balls (infinite mass on the fixed side).
+class LinearSpringDashpot {
+ public:
+  explicit LinearSpringDashpot(const LinearSpringDashpotParams& p)
+      : kn_(p.normal_stiffness),
+        kt_(p.tangential_stiffness > 0.0 ? p.tangential_stiffness : 2.0 / 7.0 * p.normal_stiffness),
+        two_beta_sqrt_kn_(2.0 * damping_factor(p.restitution) * std::sqrt(p.normal_stiffness)),
+        mu_(p.friction),
+        gt_ratio_(p.tangential_damping_ratio) {}
+
+  // overlap > 0 (m); n: unit normal from a to b; vc: velocity of a's contact point minus b's (m/s);
+  // m_eff: reduced mass of the two bodies (kg); spring: tangential displacement, updated in place (m).
+  // Returns the force on a (N); b receives its negative.
+  Vec3 force(double overlap, const Vec3& n, const Vec3& vc, double m_eff, Vec3& spring, double dt) const {
+    const double vn = dot(vc, n);  // > 0 while approaching
+    const double gamma_n = two_beta_sqrt_kn_ * std::sqrt(m_eff);
+    const double fn = std::max(0.0, kn_ * overlap + gamma_n * vn);
+    const Vec3 vt = vc - vn * n;
+
+    // Keep the spring in the current tangent plane, with its length (the contact frame turns).
+    const double s_old2 = norm2(spring);
+    spring -= dot(spring, n) * n;
+    const double s_new2 = norm2(spring);
+    if (s_new2 > 0.0) spring *= std::sqrt(s_old2 / s_new2);
+    spring += vt * dt;
+
+    const double gamma_t = gt_ratio_ * gamma_n;
+    Vec3 ft = -kt_ * spring - gamma_t * vt;
+    const double ft2 = norm2(ft), cap = mu_ * fn;
+    if (ft2 > cap * cap) {
+      // Sliding: the force sits on the Coulomb cone and the spring is set to match it.
+      ft *= cap / std::sqrt(ft2);
+      spring = -(ft + gamma_t * vt) / kt_;
+    }
+    return ft - fn * n;
+  }
+
+  double normal_stiffness() const { return kn_; }
+  double tangential_stiffness() const { return kt_; }
+  double friction() const { return mu_; }
+
+ private:
+  double kn_, kt_, two_beta_sqrt_kn_, mu_, gt_ratio_;
+};
+
+}  // namespace sheetflow

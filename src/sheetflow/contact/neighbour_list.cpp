@@ -1,0 +1,90 @@
+// Cell-list construction of the Verlet pair list and the history-preserving merge on rebuild.
+#include "sheetflow/contact/neighbour_list.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace sheetflow {
+
+void NeighbourList::configure(const World& w, double skin, double max_radius) {
+  if (!(skin > 0.0)) throw std::invalid_argument("neighbour skin must be positive");
+  skin_ = skin;
+  cells_.configure(w.box, 2.0 * max_radius + skin);
+  a_.clear();
+  b_.clear();
+  spring_.clear();
+  position_at_build_.clear();
+}
+
+bool NeighbourList::needs_rebuild(const World& w) const {
+  const auto& p = w.balls.position;
+  if (position_at_build_.size() != p.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (norm2(w.box.minimum_image(p[i] - position_at_build_[i])) > limit2) return true;
+  }
+  return false;
+}
+
+bool NeighbourList::update(const World& w) {
+  if (!needs_rebuild(w)) return false;
+  rebuild(w);
+  return true;
+}
+
+void NeighbourList::rebuild(const World& w) {
+  const auto& balls = w.balls;
+  const auto& pos = balls.position;
+  const std::size_t n = balls.size();
+  cells_.bin(w.box, pos);
+  new_a_.clear();
+  new_b_.clear();
+
+  const auto& items = cells_.items();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t body_i = balls.body[i];
+    const bool frozen_i = w.bodies.frozen(body_i);
+    int cx, cy, cz;
+    cells_.coords(cells_.cell_of(w.box, pos[i]), cx, cy, cz);
+    candidates_.clear();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= cells_.nz()) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = (cy + dy + cells_.ny()) % cells_.ny();
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = (cx + dx + cells_.nx()) % cells_.nx();
+          const int c = cells_.cell_index(x, y, z);
+          for (std::uint32_t k = cells_.start(c); k < cells_.start(c + 1); ++k) {
+            const std::uint32_t j = items[k];
+            if (j <= i) continue;
+            const std::uint32_t body_j = balls.body[j];
+            if (body_j == body_i || (frozen_i && w.bodies.frozen(body_j))) continue;
+            const double cut = balls.radius[i] + balls.radius[j] + skin_;
+            if (norm2(w.box.minimum_image(pos[j] - pos[i])) < cut * cut) candidates_.push_back(j);
+          }
+        }
+      }
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    for (const std::uint32_t j : candidates_) {
+      new_a_.push_back(i);
+      new_b_.push_back(j);
+    }
+  }
+
+  // Merge: both lists are sorted by (a, b); pairs present in both keep their spring.
+  new_spring_.assign(new_a_.size(), Vec3{});
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < new_a_.size() && o < a_.size(); ++k) {
+    while (o < a_.size() && (a_[o] < new_a_[k] || (a_[o] == new_a_[k] && b_[o] < new_b_[k]))) ++o;
+    if (o < a_.size() && a_[o] == new_a_[k] && b_[o] == new_b_[k]) new_spring_[k] = spring_[o];
+  }
+  a_.swap(new_a_);
+  b_.swap(new_b_);
+  spring_.swap(new_spring_);
+  position_at_build_ = pos;
+  ++rebuilds_;
+}
+
+}  // namespace sheetflow

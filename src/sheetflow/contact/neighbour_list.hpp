@@ -1,0 +1,45 @@
+// Verlet list of candidate ball pairs with per-pair tangential-spring history (SPEC §3, detection).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sheetflow/contact/cell_list.hpp"
+#include "sheetflow/world/world.hpp"
+
+namespace sheetflow {
+
+// Pairs (a, b), a < b, of balls of different bodies (not both frozen) whose surfaces are closer than the
+// skin. Rebuilt only when some ball has moved more than half the skin since the last build. Pairs are
+// kept sorted by (a, b), which lets a rebuild carry each surviving pair's spring across in one merge.
+class NeighbourList {
+ public:
+  // skin (m) > 0; max_radius: largest ball radius (m).
+  void configure(const World& world, double skin, double max_radius);
+  // Rebuilds if needed; returns true if it did.
+  bool update(const World& world);
+  void rebuild(const World& world);
+
+  std::size_t size() const { return a_.size(); }
+  const std::vector<std::uint32_t>& first() const { return a_; }
+  const std::vector<std::uint32_t>& second() const { return b_; }
+  std::vector<Vec3>& springs() { return spring_; }
+  const std::vector<Vec3>& springs() const { return spring_; }
+  std::uint64_t rebuild_count() const { return rebuilds_; }
+  double skin() const { return skin_; }
+
+ private:
+  bool needs_rebuild(const World& world) const;
+
+  CellList cells_;
+  double skin_ = 0.0;
+  std::vector<std::uint32_t> a_, b_;
+  std::vector<Vec3> spring_;
+  std::vector<Vec3> position_at_build_;
+  // Scratch, kept to avoid allocation on rebuild.
+  std::vector<std::uint32_t> new_a_, new_b_, candidates_;
+  std::vector<Vec3> new_spring_;
+  std::uint64_t rebuilds_ = 0;
+};
+
+}  // namespace sheetflow

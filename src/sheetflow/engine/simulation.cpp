@@ -1,0 +1,71 @@
+// One time step of the engine in velocity-Verlet order (SPEC §2).
+#include "sheetflow/engine/simulation.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "sheetflow/dynamics/gravity.hpp"
+#include "sheetflow/dynamics/rigid_body_integrator.hpp"
+#include "sheetflow/world/world_builder.hpp"
+
+namespace sheetflow {
+
+Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options)
+    : world_(std::move(world)), law_(std::move(law)), options_(options) {
+  if (!(options_.dt > 0.0)) throw std::invalid_argument("time step dt must be positive");
+  double max_radius = 0.0;
+  for (const double r : world_.balls.radius) max_radius = std::max(max_radius, r);
+  if (max_radius <= 0.0) throw std::invalid_argument("the world has no balls");
+  list_.configure(world_, options_.skin, max_radius);
+  wall_history_.resize(world_.walls.size(), world_.balls.size());
+  update_derived_state(world_);
+  list_.rebuild(world_);
+  compute_forces();
+}
+
+void Simulation::compute_forces() {
+  auto& b = world_.bodies;
+  std::fill(b.force.begin(), b.force.end(), Vec3{});
+  std::fill(b.torque.begin(), b.torque.end(), Vec3{});
+  add_gravity(world_);
+  stats_ = std::visit(
+      [&](const auto& law) {
+        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, options_.dt);
+      },
+      law_);
+}
+
+void Simulation::refresh_forces() {
+  update_derived_state(world_);
+  list_.update(world_);
+  compute_forces();
+}
+
+void Simulation::step() {
+  const double dt = options_.dt;
+  kick(world_.bodies, 0.5 * dt);
+  drift(world_, dt);
+  list_.update(world_);
+  compute_forces();
+  kick(world_.bodies, 0.5 * dt);
+  auto& b = world_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    b.angular_velocity[i] = rotate(b.orientation[i], hadamard(b.inv_inertia[i], b.angular_momentum[i]));
+  }
+  world_.time += dt;
+  ++world_.step;
+}
+
+Energies Simulation::energies() const {
+  Energies e;
+  const auto& b = world_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.frozen(i)) continue;
+    e.translational += 0.5 * b.mass[i] * norm2(b.velocity[i]);
+    e.rotational += 0.5 * dot(b.angular_momentum[i], hadamard(b.inv_inertia[i], b.angular_momentum[i]));
+    e.potential -= b.mass[i] * dot(world_.gravity, b.position[i]);
+  }
+  return e;
+}
+
+}  // namespace sheetflow

@@ -1,0 +1,60 @@
+// The step loop's owner: a World plus the contact machinery, advanced one time step at a time (SPEC §2-§3).
+#pragma once
+
+#include <cstdint>
+#include <variant>
+
+#include "sheetflow/contact/contact_forces.hpp"
+#include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
+#include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/world/world.hpp"
+
+namespace sheetflow {
+
+// Contact laws selectable at run time; the step dispatches once per step, never per contact.
+using ContactLaw = std::variant<LinearSpringDashpot>;
+
+struct EngineOptions {
+  double dt = 0.0;               // s
+  double skin = 0.0;             // Verlet skin, m
+  ContactOptions contact;
+};
+
+struct Energies {
+  double translational = 0.0;  // J
+  double rotational = 0.0;     // J
+  double potential = 0.0;      // gravitational, J, relative to z = 0
+  double total() const { return translational + rotational + potential; }
+};
+
+class Simulation {
+ public:
+  Simulation(World world, ContactLaw law, const EngineOptions& options);
+
+  // Advances by one time step dt: half kick, drift, neighbour update, forces, half kick.
+  void step();
+  void run_steps(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  World& world() { return world_; }
+  const World& world() const { return world_; }
+  const EngineOptions& options() const { return options_; }
+  const ContactStats& contact_stats() const { return stats_; }
+  const NeighbourList& neighbours() const { return list_; }
+  Energies energies() const;
+  // Recomputes forces for the current state (after the world was edited from outside, e.g. gravity tilted).
+  void refresh_forces();
+
+ private:
+  void compute_forces();
+
+  World world_;
+  ContactLaw law_;
+  EngineOptions options_;
+  NeighbourList list_;
+  WallHistory wall_history_;
+  ContactStats stats_;
+};
+
+}  // namespace sheetflow

@@ -1,0 +1,11 @@
+// Writes a whole file so that a crash or kill never leaves it half-written: temporary file, fsync, rename.
+#pragma once
+
+#include <string>
+
+namespace sheetflow {
+
+// Replaces `path` with `content` atomically (POSIX rename). Throws std::runtime_error naming the path.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace sheetflow

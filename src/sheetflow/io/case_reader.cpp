@@ -1,0 +1,279 @@
+// The one place that reads case-file TOML (DESIGN.md): keys, types, ranges and defaults of a dry case.
+#include "sheetflow/io/case_reader.hpp"
+
+#include "sheetflow/io/sizes_csv.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace sheetflow {
+
+namespace {
+
+std::string resolve_path(const std::string& p, const std::string& base_dir) {
+  if (p.empty()) return p;
+  const std::filesystem::path path(p);
+  return path.is_absolute() ? p : (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+void read_domain(TomlTableReader& t, DomainSpec& d) {
+  d.length_x_m = t.number("length_x_m", d.length_x_m);
+  d.length_y_m = t.number("length_y_m", d.length_y_m);
+  d.height_m = t.number("height_m", d.height_m);
+  d.gravity_m_per_s2 = t.vec3("gravity_m_per_s2").value_or(d.gravity_m_per_s2);
+  t.require(d.length_x_m > 0.0, "length_x_m", "must be positive (m)");
+  t.require(d.length_y_m > 0.0, "length_y_m", "must be positive (m)");
+  t.require(d.height_m > 0.0, "height_m", "must be positive (m)");
+  t.require(is_finite(d.gravity_m_per_s2), "gravity_m_per_s2", "must be finite (m/s^2)");
+  t.finish();
+}
+
+void read_material(TomlTableReader& t, MaterialSpec& m) {
+  auto& c = m.contact;
+  m.density_kg_per_m3 = t.number("density_kg_per_m3", m.density_kg_per_m3);
+  c.normal_stiffness = t.number("normal_stiffness_N_per_m", c.normal_stiffness);
+  c.tangential_stiffness = t.number("tangential_stiffness_N_per_m", 2.0 / 7.0 * c.normal_stiffness);
+  c.restitution = t.number("restitution", c.restitution);
+  c.friction = t.number("friction", c.friction);
+  c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
+  t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
+  t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
+  t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m", "must be positive (N/m; default 2/7 of normal)");
+  t.require(c.restitution > 0.0 && c.restitution <= 1.0, "restitution", "must be in (0, 1]");
+  t.require(c.friction >= 0.0 && c.friction <= 10.0, "friction", "must be in [0, 10]");
+  t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
+  t.finish();
+}
+
+void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, const std::string& base_dir) {
+  const auto count = t.integer("count");
+  t.require(count.has_value(), "count", "missing: how many bodies this group has");
+  t.require(*count > 0 && *count <= 10'000'000, "count", "must be between 1 and 10^7");
+  g.count = static_cast<std::size_t>(*count);
+  const auto shape = t.choice("shape", {"sphere", "composite"}).value_or("composite");
+  g.shape = shape == "sphere" ? ShapeKind::sphere : ShapeKind::composite;
+  if (g.shape == ShapeKind::composite) {
+    g.r2_over_r1 = t.number("r2_over_r1", g.r2_over_r1);
+    g.gamma2_rad = t.angle("gamma2").value_or(0.625 * std::numbers::pi);
+    t.require(g.r2_over_r1 > 0.0 && g.r2_over_r1 <= 1.0, "r2_over_r1", "must be in (0, 1] (R2 <= R1)");
+    t.require(g.gamma2_rad >= 0.0 && g.gamma2_rad <= std::numbers::pi + 1e-12, "gamma2",
+              "must be in [0, pi] (radians, or a string like \"0.625pi\")");
+  } else {
+    g.r2_over_r1 = 0.5;
+    g.gamma2_rad = 0.0;
+  }
+  g.diameter_m = t.number("diameter_m", g.diameter_m);
+  t.require(g.diameter_m > 0.0, "diameter_m", "must be positive (m): the volume-equivalent diameter d_n");
+  const auto dist = t.choice("size_distribution", {"single", "lognormal", "file"}).value_or("single");
+  g.size_distribution = dist == "lognormal" ? SizeDistribution::lognormal
+                        : dist == "file"    ? SizeDistribution::file
+                                            : SizeDistribution::single;
+  if (g.size_distribution == SizeDistribution::lognormal) {
+    g.geometric_sd = t.number("geometric_sd", g.geometric_sd);
+    g.truncate_sigma = t.number("truncate_sigma", g.truncate_sigma);
+    t.require(g.geometric_sd > 1.0 && g.geometric_sd < 10.0, "geometric_sd", "must be in (1, 10)");
+    t.require(g.truncate_sigma > 0.0, "truncate_sigma", "must be positive");
+  }
+  if (g.size_distribution == SizeDistribution::file) {
+    const auto f = t.string("sizes_file");
+    t.require(f.has_value() && !f->empty(), "sizes_file", "missing: size_distribution = \"file\" needs a CSV path");
+    g.sizes_file = resolve_path(*f, base_dir);
+    try {
+      g.sizes_from_file = read_sizes_csv(g.sizes_file);
+    } catch (const std::runtime_error& e) {
+      t.require(false, "sizes_file", e.what());
+    }
+  }
+  g.placement = t.choice("placement", {"lattice", "random"}).value_or("lattice") == "random" ? Placement::random
+                                                                                            : Placement::lattice;
+  g.z_min_m = t.number("z_min_m", g.z_min_m);
+  g.z_max_m = t.number("z_max_m").value_or(d.height_m);
+  t.require(*g.z_max_m > g.z_min_m, "z_max_m", "must be above z_min_m");
+  t.require(g.z_min_m >= 0.0 && *g.z_max_m <= d.height_m, "z_max_m", "the region must lie inside [0, domain.height_m]");
+  g.jitter = t.number("jitter", g.jitter);
+  t.require(g.jitter >= 0.0 && g.jitter <= 0.5, "jitter", "must be in [0, 0.5] (fraction of the lattice spacing)");
+  g.orientation = t.choice("orientation", {"random", "aligned"}).value_or("random") == "aligned" ? Orientation::aligned
+                                                                                                : Orientation::random;
+  t.finish();
+}
+
+}  // namespace
+
+CaseSpec read_case_text(const std::string& text, const std::string& source_name, const std::string& base_dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream m;
+    m << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+      << ": not valid TOML: " << e.description();
+    throw CaseError(m.str());
+  }
+  CaseSpec c;
+  TomlTableReader t(root, "", source_name);
+  c.title = t.string("title").value_or(c.title);
+  if (const auto s = t.integer("seed")) {
+    t.require(*s >= 0, "seed", "must be a non-negative integer");
+    c.seed = static_cast<std::uint64_t>(*s);
+  }
+  if (auto d = t.table("domain")) read_domain(*d, c.domain);
+  if (auto m = t.table("material")) read_material(*m, c.material);
+  else c.material.contact.tangential_stiffness = 2.0 / 7.0 * c.material.contact.normal_stiffness;
+  if (auto k = t.table("contact")) {
+    k->choice("law", {"linear_spring_dashpot"});
+    c.contact.hidden_cap_filter = k->boolean("hidden_cap_filter").value_or(true);
+    k->finish();
+  }
+  // Without a `walls` key the bed rests on a floor at z = 0; `walls = []` means none.
+  if (!root.contains("walls")) c.walls.push_back(WallSpec{});
+  for (auto& w : t.array_of_tables("walls")) {
+    WallSpec s;
+    s.point_m = w.vec3("point_m").value_or(s.point_m);
+    s.normal = w.vec3("normal").value_or(s.normal);
+    w.require(norm(s.normal) > 0.0, "normal", "must be a non-zero vector (it is normalised)");
+    s.normal = s.normal / norm(s.normal);
+    w.finish();
+    c.walls.push_back(s);
+  }
+  if (auto f = t.table("fixed_layer")) {
+    auto& l = c.fixed_layer;
+    l.ball_diameter_m = f->required_number("ball_diameter_m");
+    l.z_m = f->number("z_m", 0.5 * l.ball_diameter_m);
+    l.spacing_m = f->number("spacing_m", l.ball_diameter_m);
+    f->require(l.ball_diameter_m > 0.0, "ball_diameter_m", "must be positive (m)");
+    f->require(l.spacing_m >= l.ball_diameter_m, "spacing_m", "must be at least ball_diameter_m (fixed balls may not overlap)");
+    f->finish();
+  }
+  for (auto& b : t.array_of_tables("fixed_balls")) {
+    FixedBallSpec s;
+    s.position_m = b.vec3("position_m").value_or(s.position_m);
+    s.radius_m = b.required_number("radius_m");
+    b.require(s.radius_m > 0.0, "radius_m", "must be positive (m)");
+    b.finish();
+    c.fixed_balls.push_back(s);
+  }
+  for (auto& g : t.array_of_tables("grains")) {
+    GrainGroupSpec s;
+    read_grains(g, s, c.domain, base_dir);
+    c.grains.push_back(s);
+  }
+  if (auto s = t.table("initial_state")) {
+    const auto f = s->string("file");
+    s->require(f.has_value() && !f->empty(), "file", "missing: path of a final_state.csv written by an earlier run");
+    c.initial_state_file = resolve_path(*f, base_dir);
+    s->finish();
+    t.require(c.grains.empty() && c.fixed_balls.empty() && c.fixed_layer.ball_diameter_m == 0.0, "initial_state",
+              "an initial state supplies every body: remove [[grains]], [[fixed_balls]] and [fixed_layer]");
+  }
+  t.require(!c.grains.empty() || !c.initial_state_file.empty(), "grains",
+            "the case has no bodies: add a [[grains]] group or an [initial_state]");
+  if (auto s = t.table("time")) {
+    c.time.duration_s = s->number("duration_s", c.time.duration_s);
+    c.time.dt_s = s->number("dt_s");
+    c.time.steps_per_contact = s->number("steps_per_contact", c.time.steps_per_contact);
+    c.time.skin_fraction = s->number("skin_fraction", c.time.skin_fraction);
+    s->require(c.time.duration_s >= 0.0, "duration_s", "must be >= 0 (s)");
+    s->require(!c.time.dt_s || *c.time.dt_s > 0.0, "dt_s", "must be positive (s); remove it to derive dt from the contact time");
+    s->require(c.time.steps_per_contact >= 10.0, "steps_per_contact", "must be at least 10 (20 or more recommended)");
+    s->require(c.time.skin_fraction > 0.0 && c.time.skin_fraction <= 1.0, "skin_fraction", "must be in (0, 1]");
+    s->finish();
+  }
+  if (auto s = t.table("output")) {
+    c.output.interval_s = s->number("interval_s", c.output.interval_s);
+    c.output.directory = s->string("directory").value_or(c.output.directory);
+    s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
+    s->finish();
+  }
+  t.finish();
+  return c;
+}
+
+CaseSpec read_case_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CaseError(path + ": cannot open the case file (does it exist and is it readable?)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return read_case_text(text.str(), path, dir.empty() ? "." : dir);
+}
+
+namespace {
+
+toml::array to_array(const Vec3& v) { return toml::array{v.x, v.y, v.z}; }
+
+}  // namespace
+
+std::string write_case_toml(const CaseSpec& c) {
+  toml::table root;
+  root.insert("title", c.title);
+  root.insert("seed", static_cast<std::int64_t>(c.seed));
+  root.insert("domain", toml::table{{"length_x_m", c.domain.length_x_m},
+                                    {"length_y_m", c.domain.length_y_m},
+                                    {"height_m", c.domain.height_m},
+                                    {"gravity_m_per_s2", to_array(c.domain.gravity_m_per_s2)}});
+  const auto& k = c.material.contact;
+  root.insert("material", toml::table{{"density_kg_per_m3", c.material.density_kg_per_m3},
+                                      {"normal_stiffness_N_per_m", k.normal_stiffness},
+                                      {"tangential_stiffness_N_per_m", k.tangential_stiffness},
+                                      {"restitution", k.restitution},
+                                      {"friction", k.friction},
+                                      {"tangential_damping_ratio", k.tangential_damping_ratio}});
+  root.insert("contact", toml::table{{"law", "linear_spring_dashpot"}, {"hidden_cap_filter", c.contact.hidden_cap_filter}});
+  toml::array walls;
+  for (const auto& w : c.walls) walls.push_back(toml::table{{"point_m", to_array(w.point_m)}, {"normal", to_array(w.normal)}});
+  root.insert("walls", walls);
+  if (c.fixed_layer.ball_diameter_m > 0.0) {
+    root.insert("fixed_layer", toml::table{{"ball_diameter_m", c.fixed_layer.ball_diameter_m},
+                                           {"z_m", c.fixed_layer.z_m},
+                                           {"spacing_m", c.fixed_layer.spacing_m}});
+  }
+  toml::array fixed;
+  for (const auto& f : c.fixed_balls) fixed.push_back(toml::table{{"position_m", to_array(f.position_m)}, {"radius_m", f.radius_m}});
+  if (!fixed.empty()) root.insert("fixed_balls", fixed);
+  toml::array grains;
+  for (const auto& g : c.grains) {
+    toml::table t{{"count", static_cast<std::int64_t>(g.count)},
+                  {"shape", g.shape == ShapeKind::sphere ? "sphere" : "composite"},
+                  {"diameter_m", g.diameter_m},
+                  {"placement", g.placement == Placement::random ? "random" : "lattice"},
+                  {"z_min_m", g.z_min_m},
+                  {"z_max_m", g.z_max_m.value_or(c.domain.height_m)},
+                  {"jitter", g.jitter},
+                  {"orientation", g.orientation == Orientation::aligned ? "aligned" : "random"}};
+    if (g.shape == ShapeKind::composite) {
+      t.insert("r2_over_r1", g.r2_over_r1);
+      t.insert("gamma2", g.gamma2_rad);
+    }
+    switch (g.size_distribution) {
+      case SizeDistribution::single: t.insert("size_distribution", "single"); break;
+      case SizeDistribution::lognormal:
+        t.insert("size_distribution", "lognormal");
+        t.insert("geometric_sd", g.geometric_sd);
+        t.insert("truncate_sigma", g.truncate_sigma);
+        break;
+      case SizeDistribution::file:
+        t.insert("size_distribution", "file");
+        t.insert("sizes_file", std::filesystem::absolute(g.sizes_file).string());
+        break;
+    }
+    grains.push_back(t);
+  }
+  if (!grains.empty()) root.insert("grains", grains);
+  if (!c.initial_state_file.empty())
+    root.insert("initial_state", toml::table{{"file", std::filesystem::absolute(c.initial_state_file).string()}});
+  toml::table time{{"duration_s", c.time.duration_s},
+                   {"steps_per_contact", c.time.steps_per_contact},
+                   {"skin_fraction", c.time.skin_fraction}};
+  if (c.time.dt_s) time.insert("dt_s", *c.time.dt_s);
+  root.insert("time", time);
+  root.insert("output", toml::table{{"interval_s", c.output.interval_s}, {"directory", c.output.directory}});
+  std::ostringstream out;
+  out << "# Resolved case: every key with its value, defaults made explicit (sheetflow " SHEETFLOW_VERSION ").\n";
+  out << root << '\n';
+  return out.str();
+}
+
+}  // namespace sheetflow

@@ -1,0 +1,96 @@
+// The whole case as plain, validated structs in SI units. Built by the case reader; nothing downstream reads TOML.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sheetflow/contact/contact_forces.hpp"
+#include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
+#include "sheetflow/math/vec3.hpp"
+
+namespace sheetflow {
+
+struct DomainSpec {
+  double length_x_m = 0.01;  // periodic
+  double length_y_m = 0.01;  // periodic
+  double height_m = 0.03;    // z from 0 to height
+  Vec3 gravity_m_per_s2{0.0, 0.0, -9.81};
+};
+
+struct MaterialSpec {
+  double density_kg_per_m3 = 2650.0;
+  LinearSpringDashpotParams contact;  // k_n, k_t, e, mu, gamma_t/gamma_n
+};
+
+enum class ShapeKind { sphere, composite };
+enum class SizeDistribution { single, lognormal, file };
+enum class Placement { lattice, random };
+enum class Orientation { random, aligned };
+
+// A group of identical-rule mobile bodies.
+struct GrainGroupSpec {
+  std::size_t count = 0;
+  ShapeKind shape = ShapeKind::composite;
+  double r2_over_r1 = 0.5;
+  double gamma2_rad = 0.0;
+  // Volume-equivalent diameter d_n (m): the size of every body, or the median of a log-normal.
+  double diameter_m = 1.1e-3;
+  SizeDistribution size_distribution = SizeDistribution::single;
+  double geometric_sd = 1.25;    // log-normal geometric standard deviation (> 1)
+  double truncate_sigma = 2.0;   // log-normal truncated at +- this many sigma
+  std::string sizes_file;        // CSV, one volume-equivalent diameter (m) per row, column `diameter_m`
+  std::vector<double> sizes_from_file;  // its contents, read by the case reader; bodies cycle through them
+  Placement placement = Placement::lattice;
+  double z_min_m = 0.0;          // region the bodies are generated in (CM heights)
+  std::optional<double> z_max_m; // default: the domain height
+  double jitter = 0.1;           // lattice: random offset as a fraction of the site spacing
+  Orientation orientation = Orientation::random;
+};
+
+// A layer of fixed balls (rough base) on a square lattice at height z.
+struct FixedLayerSpec {
+  double ball_diameter_m = 0.0;  // 0: no layer
+  double z_m = 0.0;              // centre height
+  double spacing_m = 0.0;        // 0: touching (= diameter)
+};
+
+struct FixedBallSpec {
+  Vec3 position_m{};
+  double radius_m = 0.0;
+};
+
+struct WallSpec {
+  Vec3 point_m{};
+  Vec3 normal{0.0, 0.0, 1.0};
+};
+
+struct TimeSpec {
+  double duration_s = 0.1;
+  std::optional<double> dt_s;     // default: contact duration / steps_per_contact
+  double steps_per_contact = 20.0;
+  double skin_fraction = 0.2;     // Verlet skin as a fraction of the smallest ball diameter
+};
+
+struct OutputSpec {
+  double interval_s = 0.01;
+  std::string directory = "runs/case";
+};
+
+struct CaseSpec {
+  std::string title = "untitled case";
+  std::uint64_t seed = 1;
+  DomainSpec domain;
+  MaterialSpec material;
+  ContactOptions contact;
+  std::vector<WallSpec> walls;
+  FixedLayerSpec fixed_layer;
+  std::vector<FixedBallSpec> fixed_balls;
+  std::vector<GrainGroupSpec> grains;
+  std::string initial_state_file;  // final_state.csv of an earlier run; replaces grains and fixed balls
+  TimeSpec time;
+  OutputSpec output;
+};
+
+}  // namespace sheetflow

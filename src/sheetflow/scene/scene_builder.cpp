@@ -1,0 +1,253 @@
+// Scene generation: lattice or random placement of grain groups, size distributions, fixed base, restart.
+#include "sheetflow/scene/scene_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/io/state_file.hpp"
+#include "sheetflow/shape/composite_shape.hpp"
+#include "sheetflow/world/world_builder.hpp"
+
+namespace sheetflow {
+
+namespace {
+
+using Rng = std::mt19937_64;
+
+std::string group_key(std::size_t g, const std::string& key) {
+  return "grains[" + std::to_string(g) + "]." + key;
+}
+
+// Uniformly distributed rotation (Shoemake 1992).
+Quat random_orientation(Rng& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double u1 = u(rng), u2 = 2.0 * std::numbers::pi * u(rng), u3 = 2.0 * std::numbers::pi * u(rng);
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return {b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)};
+}
+
+std::vector<double> draw_diameters(const GrainGroupSpec& g, Rng& rng) {
+  std::vector<double> d(g.count, g.diameter_m);
+  if (g.size_distribution == SizeDistribution::lognormal) {
+    // ln d ~ N(ln d_median, ln sigma_g), redrawn outside +- truncate_sigma.
+    std::normal_distribution<double> z(0.0, 1.0);
+    const double s = std::log(g.geometric_sd);
+    for (double& x : d) {
+      double k;
+      do k = z(rng);
+      while (std::abs(k) > g.truncate_sigma);
+      x = g.diameter_m * std::exp(s * k);
+    }
+  } else if (g.size_distribution == SizeDistribution::file) {
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] = g.sizes_from_file[i % g.sizes_from_file.size()];
+  }
+  return d;
+}
+
+CompositeShape make_shape(const GrainGroupSpec& g, double d_n) {
+  if (g.shape == ShapeKind::sphere) return CompositeShape::sphere(0.5 * d_n);
+  return CompositeShape::with_equivalent_diameter(d_n, g.r2_over_r1, g.gamma2_rad);
+}
+
+void add_fixed_layer(World& w, const FixedLayerSpec& l, double density) {
+  if (l.ball_diameter_m <= 0.0) return;
+  // The spacing is stretched so that a whole number of balls tiles each periodic length.
+  const int nx = std::max(1, static_cast<int>(std::floor(w.box.length_x() / l.spacing_m)));
+  const int ny = std::max(1, static_cast<int>(std::floor(w.box.length_y() / l.spacing_m)));
+  const double sx = w.box.length_x() / nx, sy = w.box.length_y() / ny;
+  const CompositeShape ball = CompositeShape::sphere(0.5 * l.ball_diameter_m);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      BodyInit init;
+      init.position = {w.box.lo.x + (i + 0.5) * sx, w.box.lo.y + (j + 0.5) * sy, l.z_m};
+      init.frozen = true;
+      add_body(w, ball, density, init);
+    }
+}
+
+void place_lattice(World& w, const GrainGroupSpec& g, std::size_t gi, const std::vector<CompositeShape>& shapes,
+                   double density, Rng& rng) {
+  double rho = 0.0;
+  for (const auto& s : shapes) rho = std::max(rho, bounding_radius(s));
+  // Offsets of +- jitter*spacing/2 per axis keep neighbours apart when spacing = 2 rho / (1 - jitter).
+  const double spacing = 1.01 * 2.0 * rho / (1.0 - g.jitter);
+  const int nx = static_cast<int>(std::floor(w.box.length_x() / spacing));
+  const int ny = static_cast<int>(std::floor(w.box.length_y() / spacing));
+  const double z_top = g.z_max_m.value();
+  const int nz = static_cast<int>(std::floor((z_top - g.z_min_m) / spacing));
+  const std::size_t sites = static_cast<std::size_t>(std::max(0, nx)) * std::max(0, ny) * std::max(0, nz);
+  if (sites < g.count) {
+    std::ostringstream m;
+    m << group_key(gi, "count") << ": " << g.count << " bodies do not fit the lattice of the region: it holds "
+      << sites << " sites (" << nx << " x " << ny << " x " << nz << " at spacing " << spacing
+      << " m). Lower the count, raise " << group_key(gi, "z_max_m") << " or domain.height_m, or enlarge the domain.";
+    throw std::invalid_argument(m.str());
+  }
+  const double sx = w.box.length_x() / nx, sy = w.box.length_y() / ny;
+  std::uniform_real_distribution<double> u(-0.5 * g.jitter * spacing, 0.5 * g.jitter * spacing);
+  for (std::size_t k = 0; k < g.count; ++k) {
+    const auto ix = static_cast<int>(k % static_cast<std::size_t>(nx));
+    const auto iy = static_cast<int>((k / static_cast<std::size_t>(nx)) % static_cast<std::size_t>(ny));
+    const auto iz = static_cast<int>(k / (static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny)));
+    BodyInit init;
+    init.position = {w.box.lo.x + (ix + 0.5) * sx + u(rng), w.box.lo.y + (iy + 0.5) * sy + u(rng),
+                     g.z_min_m + (iz + 0.5) * spacing + u(rng)};
+    init.position = w.box.wrap(init.position);
+    init.orientation = g.orientation == Orientation::random ? random_orientation(rng) : Quat{};
+    add_body(w, shapes[k], density, init);
+  }
+}
+
+void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::vector<CompositeShape>& shapes,
+                  double density, Rng& rng) {
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
+  const double z_top = g.z_max_m.value();
+  for (std::size_t k = 0; k < g.count; ++k) {
+    const double rho = bounding_radius(shapes[k]);
+    std::uniform_real_distribution<double> ux(w.box.lo.x, w.box.hi.x), uy(w.box.lo.y, w.box.hi.y),
+        uz(g.z_min_m + rho, z_top - rho);
+    if (!(z_top - g.z_min_m > 2.0 * rho))
+      throw std::invalid_argument(group_key(gi, "z_max_m") + ": the region is thinner than one grain");
+    bool placed = false;
+    for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
+      const Vec3 p{ux(rng), uy(rng), uz(rng)};
+      placed = true;
+      for (std::size_t o = 0; o < centres.size() && placed; ++o) {
+        const double reach = rho + radii[o];
+        placed = norm2(w.box.minimum_image(p - centres[o])) >= reach * reach;
+      }
+      if (placed) {
+        centres.push_back(p);
+        radii.push_back(rho);
+      }
+    }
+    if (!placed) {
+      std::ostringstream m;
+      m << group_key(gi, "count") << ": could place only " << k << " of " << g.count
+        << " bodies at random without overlap; lower the count, enlarge the region, or use placement = \"lattice\"";
+      throw std::invalid_argument(m.str());
+    }
+    BodyInit init;
+    init.position = centres.back();
+    init.orientation = g.orientation == Orientation::random ? random_orientation(rng) : Quat{};
+    add_body(w, shapes[k], density, init);
+  }
+}
+
+void restore_state(World& w, const CaseSpec& spec) {
+  const StateFile s = read_state_file(spec.initial_state_file);
+  const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
+  if (!close(s.box.length_x(), w.box.length_x()) || !close(s.box.length_y(), w.box.length_y()) ||
+      !close(s.box.hi.z - s.box.lo.z, w.box.hi.z - w.box.lo.z)) {
+    std::ostringstream m;
+    m << "initial_state.file " << spec.initial_state_file << " was saved in a box of " << s.box.length_x() << " x "
+      << s.box.length_y() << " x " << (s.box.hi.z - s.box.lo.z) << " m; set [domain] to the same size";
+    throw std::invalid_argument(m.str());
+  }
+  for (const BodyRecord& r : s.bodies) {
+    const CompositeShape shape = r.gamma2_rad == 0.0 ? CompositeShape::sphere(r.r1_m)
+                                                     : CompositeShape(r.r1_m, r.r2_m, r.gamma2_rad);
+    BodyInit init{r.position_m, r.orientation, r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.frozen};
+    add_body(w, shape, r.density_kg_per_m3, init);
+  }
+  w.time = s.time_s;
+}
+
+// Refuses initial overlaps of mobile bodies with anything (they would explode on the first step).
+void check_initial_overlaps(const World& w) {
+  double r_max = 0.0;
+  for (const double r : w.balls.radius) r_max = std::max(r_max, r);
+  NeighbourList list;
+  list.configure(w, 1e-6 * r_max, r_max);
+  list.rebuild(w);
+  for (std::size_t p = 0; p < list.size(); ++p) {
+    const auto i = list.first()[p], j = list.second()[p];
+    const double reach = w.balls.radius[i] + w.balls.radius[j];
+    const double gap = norm(w.box.minimum_image(w.balls.position[j] - w.balls.position[i])) - reach;
+    if (gap < -1e-3 * reach) {
+      std::ostringstream m;
+      m << "initial overlap between bodies " << w.balls.body[i] << " and " << w.balls.body[j] << " (by "
+        << -gap << " m): grain groups overlap each other or the fixed balls; set the groups' z_min_m above the base "
+        << "and keep their regions apart";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  for (std::size_t k = 0; k < w.balls.size(); ++k) {
+    if (w.bodies.frozen(w.balls.body[k])) continue;
+    for (const Wall& wall : w.walls) {
+      if (dot(w.balls.position[k] - wall.point, wall.normal) < w.balls.radius[k]) {
+        std::ostringstream m;
+        m << "body " << w.balls.body[k] << " starts inside a wall (at z = " << w.balls.position[k].z
+          << " m); raise its group's z_min_m";
+        throw std::invalid_argument(m.str());
+      }
+    }
+  }
+}
+
+}  // namespace
+
+double bounding_radius(const CompositeShape& s) {
+  if (s.is_sphere()) return s.r1();
+  const double zcm = s.z_cm();
+  return std::max(std::abs(s.ball1_centre_z() - zcm) + s.r1(), std::abs(s.ball2_centre_z() - zcm) + s.r2());
+}
+
+World build_world(const CaseSpec& spec) {
+  World w;
+  w.box.lo = {0.0, 0.0, 0.0};
+  w.box.hi = {spec.domain.length_x_m, spec.domain.length_y_m, spec.domain.height_m};
+  w.gravity = spec.domain.gravity_m_per_s2;
+  for (const WallSpec& s : spec.walls) w.walls.push_back({s.point_m, s.normal});
+  if (!spec.initial_state_file.empty()) {
+    restore_state(w, spec);
+    return w;
+  }
+  const double density = spec.material.density_kg_per_m3;
+  add_fixed_layer(w, spec.fixed_layer, density);
+  for (const FixedBallSpec& f : spec.fixed_balls) {
+    BodyInit init;
+    init.position = f.position_m;
+    init.frozen = true;
+    add_body(w, CompositeShape::sphere(f.radius_m), density, init);
+  }
+  Rng rng(spec.seed);
+  for (std::size_t gi = 0; gi < spec.grains.size(); ++gi) {
+    const GrainGroupSpec& g = spec.grains[gi];
+    std::vector<CompositeShape> shapes;
+    for (const double d : draw_diameters(g, rng)) shapes.push_back(make_shape(g, d));
+    if (g.placement == Placement::lattice) place_lattice(w, g, gi, shapes, density, rng);
+    else place_random(w, g, gi, shapes, density, rng);
+  }
+  check_initial_overlaps(w);
+  return w;
+}
+
+EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
+  EngineSetup s;
+  s.lightest_pair_mass_kg = lightest_pair_reduced_mass(w.bodies);
+  const auto& c = spec.material.contact;
+  const double tc = contact_duration(c.normal_stiffness, c.restitution, s.lightest_pair_mass_kg);
+  s.time_step = choose_time_step(tc, spec.time.steps_per_contact, spec.time.dt_s);
+  double r_min = w.balls.radius.empty() ? 0.0 : w.balls.radius[0];
+  for (const double r : w.balls.radius) r_min = std::min(r_min, r);
+  s.options.dt = s.time_step.dt;
+  s.options.skin = spec.time.skin_fraction * 2.0 * r_min;
+  s.options.contact = spec.contact;
+  return s;
+}
+
+std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out) {
+  const EngineSetup s = engine_setup(spec, world);
+  if (setup_out) *setup_out = s;
+  return std::make_unique<Simulation>(std::move(world), ContactLaw{LinearSpringDashpot(spec.material.contact)},
+                                      s.options);
+}
+
+}  // namespace sheetflow

@@ -1,0 +1,97 @@
+// The simulation state as plain structure-of-arrays data: bodies, their balls, walls, box and gravity.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "sheetflow/math/quaternion.hpp"
+#include "sheetflow/math/vec3.hpp"
+
+namespace sheetflow {
+
+// Periodic in x and y, bounded in z; lo <= position < hi.
+struct Box {
+  Vec3 lo{0.0, 0.0, 0.0};
+  Vec3 hi{1.0, 1.0, 1.0};
+
+  double length_x() const { return hi.x - lo.x; }
+  double length_y() const { return hi.y - lo.y; }
+  double plan_area() const { return length_x() * length_y(); }
+  // Minimum-image displacement in the periodic directions x and y.
+  Vec3 minimum_image(Vec3 d) const {
+    const double lx = length_x(), ly = length_y();
+    d.x -= lx * std::nearbyint(d.x / lx);
+    d.y -= ly * std::nearbyint(d.y / ly);
+    return d;
+  }
+  // Wraps x and y into [lo, hi).
+  Vec3 wrap(Vec3 p) const {
+    const double lx = length_x(), ly = length_y();
+    p.x -= lx * std::floor((p.x - lo.x) / lx);
+    p.y -= ly * std::floor((p.y - lo.y) / ly);
+    if (p.x >= hi.x) p.x = lo.x;  // floor round-off at the upper edge
+    if (p.y >= hi.y) p.y = lo.y;
+    return p;
+  }
+};
+
+// An infinite plane; bodies are kept on the side the unit normal points to.
+struct Wall {
+  Vec3 point{};
+  Vec3 normal{0.0, 0.0, 1.0};
+};
+
+// Rigid bodies. Position is the centre of mass; orientation maps body (principal) frame to world.
+// Frozen bodies (inv_mass = 0) never move and act as walls of infinite mass (fixed balls).
+struct Bodies {
+  std::vector<Vec3> position;          // m
+  std::vector<Vec3> velocity;          // m/s
+  std::vector<Quat> orientation;       // body -> world
+  std::vector<Vec3> angular_momentum;  // body frame, kg m^2/s
+  std::vector<double> mass;            // kg
+  std::vector<double> inv_mass;        // 1/kg (0 for frozen bodies)
+  std::vector<Vec3> inv_inertia;       // principal, body frame, 1/(kg m^2)
+  std::vector<double> volume;          // m^3
+  std::vector<std::uint32_t> shape;    // index into World::shapes (for output and fluid coupling)
+  std::vector<std::uint32_t> first_ball, ball_count;
+  // Per-step accumulators and derived state (recomputed, never integrated).
+  std::vector<Vec3> force, torque;     // world frame, N and N m
+  std::vector<Vec3> angular_velocity;  // world frame, rad/s
+  std::vector<Vec3> axis;              // world direction of the body z (symmetry) axis
+
+  std::size_t size() const { return position.size(); }
+  bool frozen(std::size_t i) const { return inv_mass[i] == 0.0; }
+};
+
+// Balls. Each belongs to one body; its centre is the body position plus the rotated body-frame offset.
+struct Balls {
+  std::vector<std::uint32_t> body;
+  std::vector<Vec3> offset;     // from the body's centre of mass, body frame, m
+  std::vector<double> radius;   // m
+  // Hidden-cap filter (SPEC §3): a contact point p on this ball counts only when
+  // cap_side * (axis . (p - body position) - cap_plane) >= 0. cap_side = 0 disables the test.
+  std::vector<std::int8_t> cap_side;
+  std::vector<double> cap_plane;  // height of the joining plane above the CM along the axis, m
+  std::vector<Vec3> position;     // world, recomputed from the bodies every step, not wrapped
+
+  std::size_t size() const { return body.size(); }
+};
+
+// Descriptive record of each distinct grain shape present (index = Bodies::shape).
+struct ShapeRecord {
+  double r1 = 0.0, r2 = 0.0, gamma2 = 0.0;  // m, m, rad (gamma2 = 0: sphere of radius r1)
+  double density = 0.0;                      // kg/m^3
+};
+
+struct World {
+  Box box;
+  Vec3 gravity{0.0, 0.0, -9.81};  // m/s^2
+  std::vector<Wall> walls;
+  Bodies bodies;
+  Balls balls;
+  std::vector<ShapeRecord> shapes;
+  double time = 0.0;           // s
+  std::uint64_t step = 0;
+};
+
+}  // namespace sheetflow
