@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs every Debian package sheetflow needs to build, test and plot (run as root on Debian 12).
+set -euo pipefail
+
+packages=(
+  build-essential cmake g++ pkg-config
+  libtomlplusplus-dev libcli11-dev
+  libgtest-dev googletest libbenchmark-dev
+  python3 python3-matplotlib python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present"
+fi
