@@ -29,6 +29,24 @@ struct RunArgs {
   bool print_default = false;
 };
 
+// A JSON string literal: quotes, back-slashes and control characters escaped.
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+      out += code;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
                          const TimedRunResult& r, std::size_t mobile, std::size_t fixed) {
   const World& w = sim.world();
@@ -38,7 +56,7 @@ std::string summary_json(const CaseSpec& spec, const Simulation& sim, const Engi
   std::ostringstream o;
   o.precision(10);
   o << "{\n"
-    << "  \"title\": \"" << spec.title << "\",\n"
+    << "  \"title\": " << json_string(spec.title) << ",\n"
     << "  \"mobile_bodies\": " << mobile << ",\n"
     << "  \"fixed_bodies\": " << fixed << ",\n"
     << "  \"balls\": " << w.balls.size() << ",\n"
@@ -73,13 +91,15 @@ int run(const RunArgs& a) {
   }
   if (!a.output.empty()) spec.output.directory = a.output;
   const std::string resolved = write_case_toml(spec);
-  const std::filesystem::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
 
+  // Build everything before touching the output folder: a case refused here leaves no run folder behind
+  // (which would otherwise refuse the corrected case as "a different case").
   World world = build_world(spec);
   std::size_t mobile = 0, fixed = 0;
   for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
   EngineSetup setup;
   auto sim = make_simulation(spec, std::move(world), &setup);
+  const std::filesystem::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
   if (!a.quiet) {
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies, %zu fixed, %zu balls; dt = %.4g s = t_c/%.1f (contact duration t_c = %.4g s "

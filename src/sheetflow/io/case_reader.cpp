@@ -13,10 +13,12 @@ namespace sheetflow {
 
 namespace {
 
+// Absolute, so that the resolved case names the same file from any working directory (and reads back equal).
 std::string resolve_path(const std::string& p, const std::string& base_dir) {
   if (p.empty()) return p;
   const std::filesystem::path path(p);
-  return path.is_absolute() ? p : (std::filesystem::path(base_dir) / path).lexically_normal().string();
+  if (path.is_absolute()) return p;
+  return std::filesystem::absolute(std::filesystem::path(base_dir) / path).lexically_normal().string();
 }
 
 void read_domain(TomlTableReader& t, DomainSpec& d) {
@@ -42,7 +44,10 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
   t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
   t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
   t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m", "must be positive (N/m; default 2/7 of normal)");
-  t.require(c.restitution > 0.0 && c.restitution <= 1.0, "restitution", "must be in (0, 1]");
+  // At e <= exp(-2) = 0.135 the repulsive contact is overdamped and has no contact duration (time_step.hpp).
+  t.require(c.restitution > std::exp(-2.0) && c.restitution <= 1.0, "restitution",
+            "must be in (0.135, 1]: at or below exp(-2) = 0.135 the normal contact is overdamped and has no contact "
+            "duration to derive the time step from");
   t.require(c.friction >= 0.0 && c.friction <= 10.0, "friction", "must be in [0, 10]");
   t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
   t.finish();
@@ -62,12 +67,16 @@ void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, con
     t.require(g.gamma2_rad >= 0.0 && g.gamma2_rad <= std::numbers::pi + 1e-12, "gamma2",
               "must be in [0, pi] (radians, or a string like \"0.625pi\")");
   } else {
+    for (const char* k : {"r2_over_r1", "gamma2"})
+      t.forbid(k, "applies only to shape = \"composite\"; remove it or set shape = \"composite\"");
     g.r2_over_r1 = 0.5;
     g.gamma2_rad = 0.0;
   }
-  g.diameter_m = t.number("diameter_m", g.diameter_m);
-  t.require(g.diameter_m > 0.0, "diameter_m", "must be positive (m): the volume-equivalent diameter d_n");
   const auto dist = t.choice("size_distribution", {"single", "lognormal", "file"}).value_or("single");
+  if (dist != "file") {
+    g.diameter_m = t.number("diameter_m", g.diameter_m);
+    t.require(g.diameter_m > 0.0, "diameter_m", "must be positive (m): the volume-equivalent diameter d_n");
+  }
   g.size_distribution = dist == "lognormal" ? SizeDistribution::lognormal
                         : dist == "file"    ? SizeDistribution::file
                                             : SizeDistribution::single;
@@ -76,11 +85,17 @@ void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, con
     g.truncate_sigma = t.number("truncate_sigma", g.truncate_sigma);
     t.require(g.geometric_sd > 1.0 && g.geometric_sd < 10.0, "geometric_sd", "must be in (1, 10)");
     t.require(g.truncate_sigma > 0.0, "truncate_sigma", "must be positive");
+  } else {
+    for (const char* k : {"geometric_sd", "truncate_sigma"})
+      t.forbid(k, "applies only to size_distribution = \"lognormal\"; remove it or change the distribution");
   }
+  if (g.size_distribution != SizeDistribution::file)
+    t.forbid("sizes_file", "applies only to size_distribution = \"file\"; remove it or change the distribution");
   if (g.size_distribution == SizeDistribution::file) {
     const auto f = t.string("sizes_file");
     t.require(f.has_value() && !f->empty(), "sizes_file", "missing: size_distribution = \"file\" needs a CSV path");
     g.sizes_file = resolve_path(*f, base_dir);
+    t.forbid("diameter_m", "is not used with size_distribution = \"file\" (the file gives every diameter); remove it");
     try {
       g.sizes_from_file = read_sizes_csv(g.sizes_file);
     } catch (const std::runtime_error& e) {
@@ -92,7 +107,8 @@ void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, con
   g.z_min_m = t.number("z_min_m", g.z_min_m);
   g.z_max_m = t.number("z_max_m").value_or(d.height_m);
   t.require(*g.z_max_m > g.z_min_m, "z_max_m", "must be above z_min_m");
-  t.require(g.z_min_m >= 0.0 && *g.z_max_m <= d.height_m, "z_max_m", "the region must lie inside [0, domain.height_m]");
+  t.require(g.z_min_m >= 0.0, "z_min_m", "the region must lie inside [0, domain.height_m]");
+  t.require(*g.z_max_m <= d.height_m, "z_max_m", "the region must lie inside [0, domain.height_m]");
   g.jitter = t.number("jitter", g.jitter);
   t.require(g.jitter >= 0.0 && g.jitter <= 0.5, "jitter", "must be in [0, 0.5] (fraction of the lattice spacing)");
   g.orientation = t.choice("orientation", {"random", "aligned"}).value_or("random") == "aligned" ? Orientation::aligned
@@ -134,7 +150,8 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s.point_m = w.vec3("point_m").value_or(s.point_m);
     s.normal = w.vec3("normal").value_or(s.normal);
     w.require(norm(s.normal) > 0.0, "normal", "must be a non-zero vector (it is normalised)");
-    s.normal = s.normal / norm(s.normal);
+    // A normal that is already unit up to round-off is kept as given, so the resolved case reads back equal.
+    if (std::abs(norm(s.normal) - 1.0) > 1e-12) s.normal = s.normal / norm(s.normal);
     w.finish();
     c.walls.push_back(s);
   }
@@ -167,6 +184,9 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s->finish();
     t.require(c.grains.empty() && c.fixed_balls.empty() && c.fixed_layer.ball_diameter_m == 0.0, "initial_state",
               "an initial state supplies every body: remove [[grains]], [[fixed_balls]] and [fixed_layer]");
+    s->require(std::filesystem::is_regular_file(c.initial_state_file), "file",
+               "no state file " + c.initial_state_file +
+                   " (a relative path is relative to the case file's folder); run the case that writes it first");
   }
   t.require(!c.grains.empty() || !c.initial_state_file.empty(), "grains",
             "the case has no bodies: add a [[grains]] group or an [initial_state]");
@@ -237,12 +257,12 @@ std::string write_case_toml(const CaseSpec& c) {
   for (const auto& g : c.grains) {
     toml::table t{{"count", static_cast<std::int64_t>(g.count)},
                   {"shape", g.shape == ShapeKind::sphere ? "sphere" : "composite"},
-                  {"diameter_m", g.diameter_m},
                   {"placement", g.placement == Placement::random ? "random" : "lattice"},
                   {"z_min_m", g.z_min_m},
                   {"z_max_m", g.z_max_m.value_or(c.domain.height_m)},
                   {"jitter", g.jitter},
                   {"orientation", g.orientation == Orientation::aligned ? "aligned" : "random"}};
+    if (g.size_distribution != SizeDistribution::file) t.insert("diameter_m", g.diameter_m);
     if (g.shape == ShapeKind::composite) {
       t.insert("r2_over_r1", g.r2_over_r1);
       t.insert("gamma2", g.gamma2_rad);

@@ -13,10 +13,14 @@ namespace sheetflow {
 
 namespace {
 
-constexpr const char* kColumns =
+// v1 stopped at the angular velocity; v2 appends the body-frame angular momentum.
+constexpr const char* kColumnsV1 =
     "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
     "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s";
-constexpr int kColumnCount = 18;
+constexpr const char* kColumns =
+    "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
+    "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s";
+constexpr std::size_t kColumnCountV1 = 18, kColumnCount = 21;
 
 }  // namespace
 
@@ -26,7 +30,7 @@ std::vector<BodyRecord> body_records(const World& w) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const ShapeRecord& s = w.shapes[b.shape[i]];
     out.push_back({s.r1, s.r2, s.gamma2, s.density, b.frozen(i), b.position[i], b.velocity[i], b.angular_velocity[i],
-                   b.orientation[i]});
+                   b.orientation[i], b.angular_momentum[i]});
   }
   return out;
 }
@@ -38,7 +42,7 @@ void write_state_file(const std::string& path, const World& w) {
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return std::string(buf);
   };
-  o << "# sheetflow state v1\n";
+  o << "# sheetflow state v2\n";
   o << "# box_lo_m," << num(w.box.lo.x) << ',' << num(w.box.lo.y) << ',' << num(w.box.lo.z) << '\n';
   o << "# box_hi_m," << num(w.box.hi.x) << ',' << num(w.box.hi.y) << ',' << num(w.box.hi.z) << '\n';
   o << "# time_s," << num(w.time) << '\n';
@@ -49,7 +53,7 @@ void write_state_file(const std::string& path, const World& w) {
     for (const Vec3& v : {r.position_m}) o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << ',' << num(r.orientation.w) << ',' << num(r.orientation.x) << ',' << num(r.orientation.y) << ','
       << num(r.orientation.z);
-    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s})
+    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.angular_momentum_body.value_or(Vec3{})})
       o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << '\n';
   }
@@ -62,9 +66,10 @@ StateFile read_state_file(const std::string& path) {
   StateFile s;
   std::string line;
   std::size_t line_no = 0;
-  bool version_ok = false, header = false, have_lo = false, have_hi = false;
+  int version = 0;
+  bool header = false, have_lo = false, have_hi = false;
   auto fail = [&](const std::string& what) {
-    throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + what);
+    throw std::runtime_error(path + (line_no > 0 ? ":" + std::to_string(line_no) : std::string()) + ": " + what);
   };
   auto parse_numbers = [&](const std::string& text, std::vector<double>& out) {
     out.clear();
@@ -76,8 +81,9 @@ StateFile read_state_file(const std::string& path) {
       try {
         v = std::stod(cell, &used);
       } catch (const std::exception&) {
-        fail("`" + cell + "` is not a number");
+        used = 0;
       }
+      if (used == 0 || used != cell.size()) fail("`" + cell + "` is not a number");
       if (!std::isfinite(v)) fail("non-finite value `" + cell + "`");
       out.push_back(v);
     }
@@ -87,8 +93,8 @@ StateFile read_state_file(const std::string& path) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (line == "# sheetflow state v1") {
-      version_ok = true;
+    if (line == "# sheetflow state v1" || line == "# sheetflow state v2") {
+      version = line.back() - '0';
       continue;
     }
     if (line.rfind("# box_lo_m,", 0) == 0 || line.rfind("# box_hi_m,", 0) == 0 || line.rfind("# time_s,", 0) == 0) {
@@ -105,14 +111,16 @@ StateFile read_state_file(const std::string& path) {
       continue;
     }
     if (line[0] == '#') continue;
-    if (!version_ok) fail("not a sheetflow state file (first line must be `# sheetflow state v1`)");
+    if (version == 0) fail("not a sheetflow state file (first line must be `# sheetflow state v2` or v1)");
+    const char* columns = version == 1 ? kColumnsV1 : kColumns;
+    const std::size_t count = version == 1 ? kColumnCountV1 : kColumnCount;
     if (!header) {
-      if (line != kColumns) fail("unexpected columns; expected " + std::string(kColumns));
+      if (line != columns) fail("unexpected columns; expected " + std::string(columns));
       header = true;
       continue;
     }
     parse_numbers(line, v);
-    if (v.size() != kColumnCount) fail("expected " + std::to_string(kColumnCount) + " values, got " + std::to_string(v.size()));
+    if (v.size() != count) fail("expected " + std::to_string(count) + " values, got " + std::to_string(v.size()));
     BodyRecord r;
     r.r1_m = v[0];
     r.r2_m = v[1];
@@ -123,9 +131,10 @@ StateFile read_state_file(const std::string& path) {
     r.orientation = {v[8], v[9], v[10], v[11]};
     r.velocity_m_per_s = {v[12], v[13], v[14]};
     r.angular_velocity_rad_per_s = {v[15], v[16], v[17]};
+    if (version >= 2) r.angular_momentum_body = Vec3{v[18], v[19], v[20]};
     s.bodies.push_back(r);
   }
-  if (!version_ok || !header || !have_lo || !have_hi) {
+  if (version == 0 || !header || !have_lo || !have_hi) {
     line_no = 0;
     fail("incomplete state file (missing version line, box or column header)");
   }

@@ -13,7 +13,7 @@ TimeSeriesWriter::TimeSeriesWriter(std::string path) : path_(std::move(path)) { 
 
 const char* TimeSeriesWriter::header() {
   return "time_s,step,kinetic_translational_J,kinetic_rotational_J,potential_J,total_energy_J,contacts,"
-         "wall_contacts,contacts_per_mobile_body,max_overlap_over_d,max_speed_m_per_s,neighbour_rebuilds";
+         "wall_contacts,contacts_per_mobile_body,max_overlap_over_d,max_speed_m_per_s,neighbour_rebuilds,hidden_cap_drops";
 }
 
 void TimeSeriesWriter::observe(const Simulation& sim) {
@@ -30,11 +30,12 @@ void TimeSeriesWriter::observe(const Simulation& sim) {
     vmax = std::max(vmax, norm(w.bodies.velocity[i]));
   }
   char line[512];
-  std::snprintf(line, sizeof line, "%.9g,%llu,%.9g,%.9g,%.9g,%.9g,%llu,%llu,%.6g,%.6g,%.6g,%llu\n", w.time,
+  std::snprintf(line, sizeof line, "%.9g,%llu,%.9g,%.9g,%.9g,%.9g,%llu,%llu,%.6g,%.6g,%.6g,%llu,%llu\n", w.time,
                 static_cast<unsigned long long>(w.step), e.translational, e.rotational, e.potential, e.total(),
                 static_cast<unsigned long long>(c.contacts), static_cast<unsigned long long>(c.wall_contacts),
                 mobile ? static_cast<double>(c.mobile_ends) / static_cast<double>(mobile) : 0.0,
-                c.max_overlap_ratio, vmax, static_cast<unsigned long long>(sim.neighbours().rebuild_count()));
+                c.max_overlap_ratio, vmax, static_cast<unsigned long long>(sim.neighbours().rebuild_count()),
+                static_cast<unsigned long long>(c.hidden_dropped));
   rows_ += line;
   flush();
 }

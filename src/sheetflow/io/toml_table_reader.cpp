@@ -2,6 +2,7 @@
 #include "sheetflow/io/toml_table_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <sstream>
 
@@ -10,15 +11,16 @@
 namespace sheetflow {
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
+  // Rows i-2, i-1 and i of the optimal-string-alignment table.
+  std::vector<std::size_t> before(b.size() + 1), previous(b.size() + 1), row(b.size() + 1);
   std::iota(row.begin(), row.end(), std::size_t{0});
   for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
+    before.swap(previous);
+    previous.swap(row);
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diag = up;
+      row[j] = std::min({previous[j] + 1, row[j - 1] + 1, previous[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) row[j] = std::min(row[j], before[j - 2] + 1);
     }
   }
   return row[b.size()];
@@ -45,6 +47,10 @@ void TomlTableReader::require(bool ok, const std::string& key, const std::string
   if (!ok) fail(key, what);
 }
 
+void TomlTableReader::forbid(const std::string& key, const std::string& why) {
+  if (lookup(key)) fail(key, why);
+}
+
 const toml::node* TomlTableReader::lookup(const std::string& key) {
   asked_.insert(key);
   return table_->get(key);
@@ -53,7 +59,11 @@ const toml::node* TomlTableReader::lookup(const std::string& key) {
 std::optional<double> TomlTableReader::number(const std::string& key) {
   const toml::node* n = lookup(key);
   if (!n) return std::nullopt;
-  if (n->is_floating_point()) return n->as_floating_point()->get();
+  if (n->is_floating_point()) {
+    const double v = n->as_floating_point()->get();
+    if (!std::isfinite(v)) fail(key, "must be a finite number (TOML's inf and nan are not allowed)");
+    return v;
+  }
   if (n->is_integer()) return static_cast<double>(n->as_integer()->get());
   std::ostringstream m;
   m << "expected a number, got a " << n->type();
@@ -99,6 +109,7 @@ std::optional<Vec3> TomlTableReader::vec3(const std::string& key) {
     else if (e.is_integer()) v[i] = static_cast<double>(e.as_integer()->get());
     else fail(key, "expected an array of three numbers");
   }
+  if (!is_finite(v)) fail(key, "must be three finite numbers (TOML's inf and nan are not allowed)");
   return v;
 }
 

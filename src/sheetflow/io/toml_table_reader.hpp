@@ -38,6 +38,8 @@ class TomlTableReader {
   std::optional<TomlTableReader> table(const std::string& key);
   std::vector<TomlTableReader> array_of_tables(const std::string& key);
 
+  // A key that does not apply in this context: refused with `why` if present.
+  void forbid(const std::string& key, const std::string& why);
   // Range checks that throw a CaseError naming the key.
   void require(bool ok, const std::string& key, const std::string& what) const;
   // Throws on any key present in the table but never asked for.
@@ -55,7 +57,8 @@ class TomlTableReader {
   std::set<std::string> asked_;
 };
 
-// Levenshtein edit distance, for suggestions.
+// Edit distance counting insertions, deletions, substitutions and swaps of adjacent characters (optimal
+// string alignment), for suggestions: `titel` is one edit from `title`.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace sheetflow

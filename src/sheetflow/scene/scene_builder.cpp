@@ -56,9 +56,14 @@ CompositeShape make_shape(const GrainGroupSpec& g, double d_n) {
 
 void add_fixed_layer(World& w, const FixedLayerSpec& l, double density) {
   if (l.ball_diameter_m <= 0.0) return;
-  // The spacing is stretched so that a whole number of balls tiles each periodic length.
-  const int nx = std::max(1, static_cast<int>(std::floor(w.box.length_x() / l.spacing_m)));
-  const int ny = std::max(1, static_cast<int>(std::floor(w.box.length_y() / l.spacing_m)));
+  // The spacing is stretched so that a whole number of balls tiles each periodic length; a length that is
+  // a whole number of spacings up to round-off (0.011 / 0.0011 = 9.999999999999998) holds that number.
+  const double spacing = l.spacing_m > 0.0 ? l.spacing_m : l.ball_diameter_m;  // 0: touching
+  const auto per_length = [spacing](double length) {
+    return std::max(1, static_cast<int>(std::floor(length / spacing * (1.0 + 1e-12))));
+  };
+  const int nx = per_length(w.box.length_x());
+  const int ny = per_length(w.box.length_y());
   const double sx = w.box.length_x() / nx, sy = w.box.length_y() / ny;
   const CompositeShape ball = CompositeShape::sphere(0.5 * l.ball_diameter_m);
   for (int j = 0; j < ny; ++j)
@@ -110,10 +115,10 @@ void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::
   const double z_top = g.z_max_m.value();
   for (std::size_t k = 0; k < g.count; ++k) {
     const double rho = bounding_radius(shapes[k]);
-    std::uniform_real_distribution<double> ux(w.box.lo.x, w.box.hi.x), uy(w.box.lo.y, w.box.hi.y),
-        uz(g.z_min_m + rho, z_top - rho);
     if (!(z_top - g.z_min_m > 2.0 * rho))
       throw std::invalid_argument(group_key(gi, "z_max_m") + ": the region is thinner than one grain");
+    std::uniform_real_distribution<double> ux(w.box.lo.x, w.box.hi.x), uy(w.box.lo.y, w.box.hi.y),
+        uz(g.z_min_m + rho, z_top - rho);
     bool placed = false;
     for (int attempt = 0; attempt < 2000 && !placed; ++attempt) {
       const Vec3 p{ux(rng), uy(rng), uz(rng)};
@@ -141,7 +146,12 @@ void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::
 }
 
 void restore_state(World& w, const CaseSpec& spec) {
-  const StateFile s = read_state_file(spec.initial_state_file);
+  StateFile s;
+  try {
+    s = read_state_file(spec.initial_state_file);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("initial_state.file: ") + e.what());
+  }
   const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b)); };
   if (!close(s.box.length_x(), w.box.length_x()) || !close(s.box.length_y(), w.box.length_y()) ||
       !close(s.box.hi.z - s.box.lo.z, w.box.hi.z - w.box.lo.z)) {
@@ -154,7 +164,12 @@ void restore_state(World& w, const CaseSpec& spec) {
     const CompositeShape shape = r.gamma2_rad == 0.0 ? CompositeShape::sphere(r.r1_m)
                                                      : CompositeShape(r.r1_m, r.r2_m, r.gamma2_rad);
     BodyInit init{r.position_m, r.orientation, r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.frozen};
-    add_body(w, shape, r.density_kg_per_m3, init);
+    const std::uint32_t id = add_body(w, shape, r.density_kg_per_m3, init);
+    // Exactly the saved state: add_body renormalises the quaternion and derives the angular momentum from
+    // the angular velocity, both of which change the last bits. A hand-edited quaternion stays normalised.
+    if (std::abs(norm(r.orientation) - 1.0) < 1e-12) w.bodies.orientation[id] = r.orientation;
+    if (r.angular_momentum_body && !r.frozen) w.bodies.angular_momentum[id] = *r.angular_momentum_body;
+    update_derived_state(w, id);
   }
   w.time = s.time_s;
 }
