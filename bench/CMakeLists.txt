@@ -4,4 +4,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 if(BENCH_SOURCES)
   add_executable(sheetflow_bench ${BENCH_SOURCES})
   target_link_libraries(sheetflow_bench PRIVATE sheetflow_core sheetflow_warnings benchmark::benchmark)
+  # Settled beds are cached here (keyed by a hash of the case), so only the first run settles them.
+  target_compile_definitions(sheetflow_bench PRIVATE
+                             SHEETFLOW_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/settled_beds")
 endif()
