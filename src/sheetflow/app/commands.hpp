@@ -8,5 +8,6 @@ namespace sheetflow::app {
 // Each adds its subcommand to `cli`; the callback runs the command and returns through the process exit code.
 void add_shape_command(CLI::App& cli);
 void add_run_command(CLI::App& cli);
+void add_critical_angle_command(CLI::App& cli);
 
 }  // namespace sheetflow::app

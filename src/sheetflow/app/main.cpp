@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", SHEETFLOW_VERSION);
   sheetflow::app::add_shape_command(cli);
   sheetflow::app::add_run_command(cli);
+  sheetflow::app::add_critical_angle_command(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,7 +11,8 @@ namespace sheetflow {
 void CellList::configure(const Box& box, double min_cell_size) {
   const double len[3] = {box.length_x(), box.length_y(), box.hi.z - box.lo.z};
   for (int d = 0; d < 3; ++d) {
-    n_[d] = std::max(1, static_cast<int>(std::floor(len[d] / min_cell_size)));
+    // (1 + 1e-12): a length that is a whole number of cells up to round-off holds that number.
+    n_[d] = std::max(1, static_cast<int>(std::floor(len[d] / min_cell_size * (1.0 + 1e-12))));
     if (d < 2 && n_[d] < 3) {
       std::ostringstream m;
       m << "domain too small for the neighbour search: the periodic length in " << (d == 0 ? 'x' : 'y') << " ("

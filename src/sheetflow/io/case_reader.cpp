@@ -2,6 +2,7 @@
 #include "sheetflow/io/case_reader.hpp"
 
 #include "sheetflow/io/sizes_csv.hpp"
+#include "sheetflow/shape/composite_shape.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -73,7 +74,12 @@ void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, con
     g.gamma2_rad = 0.0;
   }
   const auto dist = t.choice("size_distribution", {"single", "lognormal", "file"}).value_or("single");
-  if (dist != "file") {
+  g.r1_m = t.number("r1_m");
+  if (g.r1_m) {
+    t.require(*g.r1_m > 0.0, "r1_m", "must be positive (m): the radius of the larger ball");
+    t.require(dist == "single", "r1_m", "sizes every body alike; it cannot be combined with a size distribution");
+    t.forbid("diameter_m", "cannot be given together with r1_m; keep one way of sizing the grains");
+  } else if (dist != "file") {
     g.diameter_m = t.number("diameter_m", g.diameter_m);
     t.require(g.diameter_m > 0.0, "diameter_m", "must be positive (m): the volume-equivalent diameter d_n");
   }
@@ -114,6 +120,65 @@ void read_grains(TomlTableReader& t, GrainGroupSpec& g, const DomainSpec& d, con
   g.orientation = t.choice("orientation", {"random", "aligned"}).value_or("random") == "aligned" ? Orientation::aligned
                                                                                                 : Orientation::random;
   t.finish();
+}
+
+std::vector<double> numbers_or_angles(TomlTableReader& t, const std::string& key, std::vector<double> fallback,
+                                     bool angles) {
+  const auto n = t.array(key);
+  if (!n) return fallback;
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n->size(); ++i) {
+    const toml::node& e = *n->get(i);
+    std::optional<double> v;
+    if (e.is_floating_point()) v = e.as_floating_point()->get();
+    else if (e.is_integer()) v = static_cast<double>(e.as_integer()->get());
+    else if (angles && e.is_string()) {
+      try {
+        v = parse_angle(e.as_string()->get());
+      } catch (const std::invalid_argument& err) {
+        t.require(false, key, err.what());
+      }
+    }
+    t.require(v.has_value() && std::isfinite(*v), key,
+              angles ? "expected a list of angles (radians or strings like \"0.625pi\")" : "expected a list of numbers");
+    out.push_back(*v);
+  }
+  t.require(!out.empty(), key, "must not be empty");
+  return out;
+}
+
+void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
+  CriticalAngleSpec a;
+  a.gamma2_rad = numbers_or_angles(t, "gamma2", a.gamma2_rad, true);
+  a.r2_over_r1 = numbers_or_angles(t, "r2_over_r1", a.r2_over_r1, false);
+  for (const double g : a.gamma2_rad)
+    t.require(g >= 0.0 && g <= std::numbers::pi + 1e-9, "gamma2", "every angle must be in [0, pi]");
+  for (const double r : a.r2_over_r1) t.require(r > 0.0 && r <= 1.0, "r2_over_r1", "every ratio must be in (0, 1]");
+  if (const auto n = t.integer("repeats")) {
+    t.require(*n >= 1 && *n <= 10000, "repeats", "must be between 1 and 10000");
+    a.repeats = static_cast<std::size_t>(*n);
+  }
+  a.settle_s = t.number("settle_s", a.settle_s);
+  a.step_deg = t.number("step_deg", a.step_deg);
+  a.hold_s = t.number("hold_s", a.hold_s);
+  a.coarse_step_deg = t.number("coarse_step_deg", a.coarse_step_deg);
+  a.start_deg = t.number("start_deg", a.start_deg);
+  a.max_deg = t.number("max_deg", a.max_deg);
+  a.failure_displacement = t.number("failure_displacement", a.failure_displacement);
+  a.repose_step_deg = t.number("repose_step_deg", a.repose_step_deg);
+  t.require(a.settle_s >= 0.0, "settle_s", "must be >= 0 (s)");
+  t.require(a.step_deg > 0.0 && a.step_deg <= 10.0, "step_deg", "must be in (0, 10] degrees");
+  t.require(a.hold_s > 0.0, "hold_s", "must be positive (s)");
+  t.require(a.coarse_step_deg == 0.0 || a.coarse_step_deg > a.step_deg, "coarse_step_deg",
+            "must be 0 (plain protocol) or larger than step_deg");
+  t.require(a.start_deg >= 0.0 && a.start_deg < a.max_deg, "start_deg", "must be in [0, max_deg)");
+  t.require(a.max_deg > 0.0 && a.max_deg < 90.0, "max_deg", "must be in (0, 90) degrees");
+  t.require(a.failure_displacement > 0.0, "failure_displacement", "must be positive (grain diameters)");
+  t.require(a.repose_step_deg >= 0.0, "repose_step_deg", "must be >= 0 degrees (0: no repose measurement)");
+  t.finish();
+  t.require(c.grains.size() == 1, "gamma2",
+            "the critical-angle experiment needs exactly one [[grains]] group (the swept shape replaces its shape)");
+  c.critical_angle = a;
 }
 
 }  // namespace
@@ -164,6 +229,15 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     f->require(l.spacing_m >= l.ball_diameter_m, "spacing_m", "must be at least ball_diameter_m (fixed balls may not overlap)");
     f->finish();
   }
+  if (auto f = t.table("fixed_row")) {
+    auto& r = c.fixed_row;
+    r.ball_diameter_m = f->required_number("ball_diameter_m");
+    r.x_m = f->number("x_m", 0.0);
+    r.z_m = f->number("z_m", 0.5 * r.ball_diameter_m);
+    f->require(r.ball_diameter_m > 0.0, "ball_diameter_m", "must be positive (m)");
+    f->require(r.x_m >= 0.0 && r.x_m < c.domain.length_x_m, "x_m", "must lie in [0, domain.length_x_m)");
+    f->finish();
+  }
   for (auto& b : t.array_of_tables("fixed_balls")) {
     FixedBallSpec s;
     s.position_m = b.vec3("position_m").value_or(s.position_m);
@@ -182,8 +256,10 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s->require(f.has_value() && !f->empty(), "file", "missing: path of a final_state.csv written by an earlier run");
     c.initial_state_file = resolve_path(*f, base_dir);
     s->finish();
-    t.require(c.grains.empty() && c.fixed_balls.empty() && c.fixed_layer.ball_diameter_m == 0.0, "initial_state",
-              "an initial state supplies every body: remove [[grains]], [[fixed_balls]] and [fixed_layer]");
+    t.require(c.grains.empty() && c.fixed_balls.empty() && c.fixed_layer.ball_diameter_m == 0.0 &&
+                  c.fixed_row.ball_diameter_m == 0.0,
+              "initial_state",
+              "an initial state supplies every body: remove [[grains]], [[fixed_balls]], [fixed_layer] and [fixed_row]");
     s->require(std::filesystem::is_regular_file(c.initial_state_file), "file",
                "no state file " + c.initial_state_file +
                    " (a relative path is relative to the case file's folder); run the case that writes it first");
@@ -207,6 +283,7 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
     s->finish();
   }
+  if (auto s = t.table("critical_angle")) read_critical_angle(*s, c);
   t.finish();
   return c;
 }
@@ -250,6 +327,11 @@ std::string write_case_toml(const CaseSpec& c) {
                                            {"z_m", c.fixed_layer.z_m},
                                            {"spacing_m", c.fixed_layer.spacing_m}});
   }
+  if (c.fixed_row.ball_diameter_m > 0.0) {
+    root.insert("fixed_row", toml::table{{"ball_diameter_m", c.fixed_row.ball_diameter_m},
+                                         {"x_m", c.fixed_row.x_m},
+                                         {"z_m", c.fixed_row.z_m}});
+  }
   toml::array fixed;
   for (const auto& f : c.fixed_balls) fixed.push_back(toml::table{{"position_m", to_array(f.position_m)}, {"radius_m", f.radius_m}});
   if (!fixed.empty()) root.insert("fixed_balls", fixed);
@@ -262,7 +344,8 @@ std::string write_case_toml(const CaseSpec& c) {
                   {"z_max_m", g.z_max_m.value_or(c.domain.height_m)},
                   {"jitter", g.jitter},
                   {"orientation", g.orientation == Orientation::aligned ? "aligned" : "random"}};
-    if (g.size_distribution != SizeDistribution::file) t.insert("diameter_m", g.diameter_m);
+    if (g.r1_m) t.insert("r1_m", *g.r1_m);
+    else if (g.size_distribution != SizeDistribution::file) t.insert("diameter_m", g.diameter_m);
     if (g.shape == ShapeKind::composite) {
       t.insert("r2_over_r1", g.r2_over_r1);
       t.insert("gamma2", g.gamma2_rad);
@@ -290,6 +373,22 @@ std::string write_case_toml(const CaseSpec& c) {
   if (c.time.dt_s) time.insert("dt_s", *c.time.dt_s);
   root.insert("time", time);
   root.insert("output", toml::table{{"interval_s", c.output.interval_s}, {"directory", c.output.directory}});
+  if (const auto& a = c.critical_angle) {
+    toml::array g2, ratio;
+    for (const double g : a->gamma2_rad) g2.push_back(g);
+    for (const double r : a->r2_over_r1) ratio.push_back(r);
+    root.insert("critical_angle", toml::table{{"gamma2", g2},
+                                              {"r2_over_r1", ratio},
+                                              {"repeats", static_cast<std::int64_t>(a->repeats)},
+                                              {"settle_s", a->settle_s},
+                                              {"step_deg", a->step_deg},
+                                              {"hold_s", a->hold_s},
+                                              {"coarse_step_deg", a->coarse_step_deg},
+                                              {"start_deg", a->start_deg},
+                                              {"max_deg", a->max_deg},
+                                              {"failure_displacement", a->failure_displacement},
+                                              {"repose_step_deg", a->repose_step_deg}});
+  }
   std::ostringstream out;
   out << "# Resolved case: every key with its value, defaults made explicit (sheetflow " SHEETFLOW_VERSION ").\n";
   out << root << '\n';

@@ -37,6 +37,8 @@ struct GrainGroupSpec {
   double gamma2_rad = 0.0;
   // Volume-equivalent diameter d_n (m): the size of every body, or the median of a log-normal.
   double diameter_m = 1.1e-3;
+  // Alternative sizing: the radius of the larger ball (m), R2 = r2_over_r1 * R1 (SPEC §6 grains).
+  std::optional<double> r1_m;
   SizeDistribution size_distribution = SizeDistribution::single;
   double geometric_sd = 1.25;    // log-normal geometric standard deviation (> 1)
   double truncate_sigma = 2.0;   // log-normal truncated at +- this many sigma
@@ -54,6 +56,13 @@ struct FixedLayerSpec {
   double ball_diameter_m = 0.0;  // 0: no layer
   double z_m = 0.0;              // centre height
   double spacing_m = 0.0;        // 0: touching (= diameter)
+};
+
+// One row of fixed balls across the span (along y) at x = x_m: keeps a tilted bed from sliding as a whole.
+struct FixedRowSpec {
+  double ball_diameter_m = 0.0;  // 0: no row
+  double x_m = 0.0;
+  double z_m = 0.0;              // centre height
 };
 
 struct FixedBallSpec {
@@ -78,6 +87,21 @@ struct OutputSpec {
   std::string directory = "runs/case";
 };
 
+// The tilting-bed experiment (SPEC §6): shapes swept, repeats, and the tilt protocol.
+struct CriticalAngleSpec {
+  std::vector<double> gamma2_rad{0.0};  // each with each r2_over_r1; 0 = sphere
+  std::vector<double> r2_over_r1{0.5};
+  std::size_t repeats = 10;             // seeds seed, seed + 1, ...
+  double settle_s = 1.0;                // settling before the tilt, s
+  double step_deg = 0.1;                // fine tilt step
+  double hold_s = 1.0;                  // hold at each angle, s
+  double coarse_step_deg = 1.0;         // bracketing step; 0 = plain protocol (fine steps from start_deg)
+  double start_deg = 0.0;               // first angle of the tilt
+  double max_deg = 60.0;                // give up above this angle
+  double failure_displacement = 0.1;    // mean down-slope displacement during one hold, in grain diameters
+  double repose_step_deg = 0.1;         // step back after failure; 0 = no repose measurement
+};
+
 struct CaseSpec {
   std::string title = "untitled case";
   std::uint64_t seed = 1;
@@ -86,11 +110,13 @@ struct CaseSpec {
   ContactOptions contact;
   std::vector<WallSpec> walls;
   FixedLayerSpec fixed_layer;
+  FixedRowSpec fixed_row;
   std::vector<FixedBallSpec> fixed_balls;
   std::vector<GrainGroupSpec> grains;
   std::string initial_state_file;  // final_state.csv of an earlier run; replaces grains and fixed balls
   TimeSpec time;
   OutputSpec output;
+  std::optional<CriticalAngleSpec> critical_angle;
 };
 
 }  // namespace sheetflow

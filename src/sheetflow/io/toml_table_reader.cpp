@@ -143,6 +143,13 @@ std::optional<TomlTableReader> TomlTableReader::table(const std::string& key) {
   return TomlTableReader(*n->as_table(), full_key(key), file_);
 }
 
+const toml::array* TomlTableReader::array(const std::string& key) {
+  const toml::node* n = lookup(key);
+  if (!n) return nullptr;
+  if (!n->is_array()) fail(key, "expected an array, e.g. [1, 2, 3]");
+  return n->as_array();
+}
+
 std::vector<TomlTableReader> TomlTableReader::array_of_tables(const std::string& key) {
   std::vector<TomlTableReader> out;
   const toml::node* n = lookup(key);

@@ -36,6 +36,8 @@ class TomlTableReader {
   // One of `choices`; names them in the error.
   std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& choices);
   std::optional<TomlTableReader> table(const std::string& key);
+  // A plain array (elements read by the caller); nullptr if absent.
+  const toml::array* array(const std::string& key);
   std::vector<TomlTableReader> array_of_tables(const std::string& key);
 
   // A key that does not apply in this context: refused with `why` if present.

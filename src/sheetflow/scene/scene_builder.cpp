@@ -50,6 +50,10 @@ std::vector<double> draw_diameters(const GrainGroupSpec& g, Rng& rng) {
 }
 
 CompositeShape make_shape(const GrainGroupSpec& g, double d_n) {
+  if (g.r1_m) {
+    if (g.shape == ShapeKind::sphere || g.gamma2_rad == 0.0) return CompositeShape::sphere(*g.r1_m);
+    return CompositeShape(*g.r1_m, g.r2_over_r1 * *g.r1_m, g.gamma2_rad);
+  }
   if (g.shape == ShapeKind::sphere) return CompositeShape::sphere(0.5 * d_n);
   return CompositeShape::with_equivalent_diameter(d_n, g.r2_over_r1, g.gamma2_rad);
 }
@@ -73,6 +77,19 @@ void add_fixed_layer(World& w, const FixedLayerSpec& l, double density) {
       init.frozen = true;
       add_body(w, ball, density, init);
     }
+}
+
+void add_fixed_row(World& w, const FixedRowSpec& r, double density) {
+  if (r.ball_diameter_m <= 0.0) return;
+  const int ny = std::max(1, static_cast<int>(std::floor(w.box.length_y() / r.ball_diameter_m * (1.0 + 1e-12))));
+  const double sy = w.box.length_y() / ny;
+  const CompositeShape ball = CompositeShape::sphere(0.5 * r.ball_diameter_m);
+  for (int j = 0; j < ny; ++j) {
+    BodyInit init;
+    init.position = {w.box.lo.x + r.x_m, w.box.lo.y + (j + 0.5) * sy, r.z_m};
+    init.frozen = true;
+    add_body(w, ball, density, init);
+  }
 }
 
 void place_lattice(World& w, const GrainGroupSpec& g, std::size_t gi, const std::vector<CompositeShape>& shapes,
@@ -226,6 +243,7 @@ World build_world(const CaseSpec& spec) {
   }
   const double density = spec.material.density_kg_per_m3;
   add_fixed_layer(w, spec.fixed_layer, density);
+  add_fixed_row(w, spec.fixed_row, density);
   for (const FixedBallSpec& f : spec.fixed_balls) {
     BodyInit init;
     init.position = f.position_m;

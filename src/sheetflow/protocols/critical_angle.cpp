@@ -1,0 +1,89 @@
+// Critical-angle experiment driver: job list, per-job case, settle then tilt.
+#include "sheetflow/protocols/critical_angle.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "sheetflow/protocols/timed_run.hpp"
+#include "sheetflow/scene/scene_builder.hpp"
+
+namespace sheetflow {
+
+std::string CriticalAngleJob::name() const {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "ratio%.4g_gamma%.4gpi_seed%llu", r2_over_r1, gamma2_rad / std::numbers::pi,
+                static_cast<unsigned long long>(seed));
+  return buf;
+}
+
+std::vector<CriticalAngleJob> critical_angle_jobs(const CaseSpec& spec) {
+  if (!spec.critical_angle) throw std::invalid_argument("the case has no [critical_angle] table");
+  const auto& a = *spec.critical_angle;
+  std::vector<CriticalAngleJob> jobs;
+  std::size_t shape = 0;
+  for (const double ratio : a.r2_over_r1) {
+    for (const double g2 : a.gamma2_rad) {
+      // A sphere does not depend on the ratio: list it once.
+      if (g2 == 0.0 && ratio != a.r2_over_r1.front()) continue;
+      for (std::size_t k = 0; k < a.repeats; ++k) jobs.push_back({shape, ratio, g2, spec.seed + k, k});
+      ++shape;
+    }
+  }
+  return jobs;
+}
+
+CaseSpec case_for_job(const CaseSpec& spec, const CriticalAngleJob& job) {
+  CaseSpec c = spec;
+  GrainGroupSpec& g = c.grains.at(0);
+  g.shape = job.gamma2_rad == 0.0 ? ShapeKind::sphere : ShapeKind::composite;
+  g.r2_over_r1 = job.r2_over_r1;
+  g.gamma2_rad = job.gamma2_rad;
+  c.seed = job.seed;
+  return c;
+}
+
+TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n) {
+  TiltSettings s;
+  s.step_deg = a.step_deg;
+  s.hold_s = a.hold_s;
+  s.coarse_step_deg = a.coarse_step_deg;
+  s.start_deg = a.start_deg;
+  s.max_deg = a.max_deg;
+  s.failure_displacement_m = a.failure_displacement * d_n;
+  s.repose_step_deg = a.repose_step_deg;
+  return s;
+}
+
+CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const CriticalAngleJob& job,
+                                            const HoldCallback& on_hold) {
+  const auto start = std::chrono::steady_clock::now();
+  const CaseSpec c = case_for_job(spec, job);
+  World world = build_world(c);
+  // All mobile bodies are identical: take the first one's shape for d_n and the shape factors.
+  std::size_t first = 0;
+  while (first < world.bodies.size() && world.bodies.frozen(first)) ++first;
+  if (first == world.bodies.size()) throw std::invalid_argument("the critical-angle case has no mobile body");
+  const ShapeRecord& rec = world.shapes[world.bodies.shape[first]];
+  const CompositeShape shape = rec.gamma2 == 0.0 ? CompositeShape::sphere(rec.r1) : CompositeShape(rec.r1, rec.r2, rec.gamma2);
+  auto sim = make_simulation(c, std::move(world));
+
+  const double g = norm(c.domain.gravity_m_per_s2);
+  set_tilt(sim->world(), g, 0.0);
+  sim->refresh_forces();
+  const auto& a = *c.critical_angle;
+  run_for_duration(*sim, a.settle_s, a.settle_s, {}, nullptr);
+
+  CriticalAngleOutcome out;
+  out.job = job;
+  out.d_n_m = shape.equivalent_diameter();
+  out.factors = shape.shape_factors();
+  out.tilt = TiltProtocol(tilt_settings(a, out.d_n_m), g).run(*sim, on_hold);
+  out.steps = sim->world().step;
+  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace sheetflow

@@ -1,0 +1,44 @@
+// The critical-angle experiment (SPEC §6, paper figure 3): for each shape and seed, settle a bed and tilt it.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sheetflow/io/case_spec.hpp"
+#include "sheetflow/protocols/tilt.hpp"
+#include "sheetflow/shape/composite_shape.hpp"
+
+namespace sheetflow {
+
+struct CriticalAngleJob {
+  std::size_t shape_index = 0;  // index into the product gamma2 x r2_over_r1
+  double r2_over_r1 = 0.5;
+  double gamma2_rad = 0.0;      // 0: sphere
+  std::uint64_t seed = 1;
+  std::size_t repeat = 0;
+  std::string name() const;     // e.g. "ratio0.5_gamma0.625pi_seed3"
+};
+
+// Every (shape, repeat) of the case's [critical_angle] table; seeds are seed, seed + 1, ... per shape.
+std::vector<CriticalAngleJob> critical_angle_jobs(const CaseSpec& spec);
+
+// The case of one job: the single grain group given the job's shape, and the job's seed.
+CaseSpec case_for_job(const CaseSpec& spec, const CriticalAngleJob& job);
+
+struct CriticalAngleOutcome {
+  CriticalAngleJob job;
+  TiltResult tilt;
+  double d_n_m = 0.0;  // volume-equivalent diameter of the grains
+  ShapeFactors factors;
+  double wall_seconds = 0.0;
+  std::uint64_t steps = 0;
+};
+
+TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n_m);
+
+// Builds, settles (settle_s under vertical gravity) and tilts the bed of one job.
+CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const CriticalAngleJob& job,
+                                            const HoldCallback& on_hold = {});
+
+}  // namespace sheetflow

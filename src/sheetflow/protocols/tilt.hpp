@@ -1,0 +1,73 @@
+// The tilting-bed protocol (SPEC §6): gravity turned about y in steps, each held, until the bed fails.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "sheetflow/engine/simulation.hpp"
+
+namespace sheetflow {
+
+struct TiltSettings {
+  double step_deg = 0.1;          // fine step
+  double hold_s = 1.0;            // hold at each angle
+  double coarse_step_deg = 1.0;   // bracketing step; 0 = plain protocol
+  double start_deg = 0.0;
+  double max_deg = 60.0;
+  double failure_displacement_m = 0.0;  // mean down-slope displacement of mobile bodies in one hold
+  double repose_step_deg = 0.1;   // 0: no repose measurement
+  double check_interval_s = 0.01; // displacement bookkeeping interval (bodies move < L/2 in it)
+};
+
+struct HoldRecord {
+  enum class Phase { bracket, refine, repose };
+  Phase phase = Phase::refine;
+  double angle_deg = 0.0;
+  double mean_displacement_m = 0.0;  // down-slope (+x), over the hold
+  bool moved = false;                // mean displacement above the failure threshold
+};
+
+struct TiltResult {
+  double critical_deg = std::numeric_limits<double>::quiet_NaN();  // last stable angle
+  double failure_deg = std::numeric_limits<double>::quiet_NaN();   // first angle that failed
+  double repose_deg = std::numeric_limits<double>::quiet_NaN();    // angle at which motion stopped
+  bool failed = false;
+  std::vector<HoldRecord> holds;
+};
+
+using HoldCallback = std::function<void(const HoldRecord&)>;
+
+// Gravity of magnitude g_m_per_s2 turned by angle about +y so that its x component is positive:
+// the bed falls towards +x (down-slope).
+void set_tilt(World& world, double g_m_per_s2, double angle_deg);
+
+// Runs hold_s at the current gravity; returns the mean x displacement of mobile bodies (m), accumulated
+// from minimum-image increments every check interval so that periodic wrapping is not lost.
+double hold_and_measure(Simulation& sim, double hold_s, double check_interval_s);
+
+class TiltProtocol {
+ public:
+  TiltProtocol(const TiltSettings& settings, double g_m_per_s2) : s_(settings), g_(g_m_per_s2) {}
+
+  // The whole protocol on a settled bed: bracket (if coarse steps are set), refine, repose.
+  TiltResult run(Simulation& sim, const HoldCallback& on_hold = {}) const;
+
+  // Coarse steps from start_deg until a hold fails. `stable` receives the state at the end of the last
+  // stable hold (the input state if the first hold fails); returns that hold's angle (start_deg - coarse if none).
+  double bracket(Simulation& sim, Simulation& stable, TiltResult& result, const HoldCallback& on_hold) const;
+  // Fine steps from `from_deg` + step on a stable state until a hold fails; fills critical/failure angles.
+  void refine(Simulation& sim, double from_deg, TiltResult& result, const HoldCallback& on_hold) const;
+  // After failure, steps back until a hold stays below the threshold.
+  void repose(Simulation& sim, TiltResult& result, const HoldCallback& on_hold) const;
+
+ private:
+  bool hold_at(Simulation& sim, double angle_deg, HoldRecord::Phase phase, TiltResult& result,
+               const HoldCallback& on_hold) const;
+
+  TiltSettings s_;
+  double g_;
+};
+
+}  // namespace sheetflow

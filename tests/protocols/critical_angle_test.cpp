@@ -1,0 +1,106 @@
+// The tilting-bed protocol on a reduced bed (SPEC §6): what it must show with coarse steps in CI time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/protocols/critical_angle.hpp"
+#include "sheetflow/protocols/timed_run.hpp"
+#include "sheetflow/scene/scene_builder.hpp"
+
+namespace sheetflow {
+namespace {
+
+// 100 grains of R1 = 2.5 mm in a 50 x 20 mm periodic footprint, held by one fixed row; coarse protocol.
+std::string reduced_case(double friction, const std::string& gamma2_list, int repeats) {
+  return R"(
+seed = 11
+[domain]
+length_x_m = 0.05
+length_y_m = 0.02
+height_m = 0.1
+[material]
+normal_stiffness_N_per_m = 9000.0
+restitution = 0.8
+friction = )" + std::to_string(friction) +
+         R"(
+[fixed_row]
+ball_diameter_m = 0.005
+[[grains]]
+count = 100
+r1_m = 0.0025
+placement = "random"
+z_min_m = 0.0055
+[critical_angle]
+gamma2 = )" + gamma2_list +
+         R"(
+repeats = )" + std::to_string(repeats) +
+         R"(
+settle_s = 0.5
+step_deg = 1.0
+hold_s = 0.25
+coarse_step_deg = 4.0
+max_deg = 45.0
+failure_displacement = 0.1
+repose_step_deg = 0.0
+)";
+}
+
+CaseSpec parse(const std::string& text) { return read_case_text(text, "<reduced critical-angle case>"); }
+
+TEST(CriticalAngle, AFrictionlessBedFailsAtAFewDegrees) {
+  const CaseSpec spec = parse(reduced_case(0.0, R"(["0"])", 1));
+  const auto jobs = critical_angle_jobs(spec);
+  const CriticalAngleOutcome out = run_critical_angle_job(spec, jobs.at(0));
+  ASSERT_TRUE(out.tilt.failed);
+  std::printf("[ measured ] frictionless spheres: critical angle %.1f deg\n", out.tilt.critical_deg);
+  EXPECT_LT(out.tilt.critical_deg, 5.0);
+}
+
+TEST(CriticalAngle, CompositesStandSteeperThanSpheresForTheSameSeeds) {
+  const CaseSpec spec = parse(reduced_case(0.5, R"(["0", "0.625pi"])", 2));
+  double sphere = 0.0, composite = 0.0;
+  for (const auto& job : critical_angle_jobs(spec)) {
+    const CriticalAngleOutcome out = run_critical_angle_job(spec, job);
+    ASSERT_TRUE(out.tilt.failed) << job.name();
+    std::printf("[ measured ] %s: critical angle %.1f deg\n", job.name().c_str(), out.tilt.critical_deg);
+    (job.gamma2_rad == 0.0 ? sphere : composite) += out.tilt.critical_deg / 2.0;
+  }
+  EXPECT_GT(composite, sphere + 3.0);
+}
+
+TEST(CriticalAngle, RefiningFromTheSavedStableStateGivesTheSameAngleAsOneUninterruptedRun) {
+  const CaseSpec spec = parse(reduced_case(0.5, R"(["0.625pi"])", 1));
+  const CriticalAngleJob job = critical_angle_jobs(spec).at(0);
+  const CriticalAngleOutcome whole = run_critical_angle_job(spec, job);
+
+  // The same job by hand: settle, bracket, keep only the saved stable state, refine from a fresh copy of it.
+  const CaseSpec c = case_for_job(spec, job);
+  auto sim = make_simulation(c, build_world(c));
+  set_tilt(sim->world(), 9.81, 0.0);
+  sim->refresh_forces();
+  run_for_duration(*sim, c.critical_angle->settle_s, c.critical_angle->settle_s, {}, nullptr);
+  const TiltProtocol protocol(tilt_settings(*c.critical_angle, whole.d_n_m), 9.81);
+  TiltResult split;
+  Simulation stable = *sim;
+  const double from = protocol.bracket(*sim, stable, split, {});
+  sim.reset();
+  Simulation resumed = stable;
+  protocol.refine(resumed, from, split, {});
+
+  ASSERT_TRUE(whole.tilt.failed);
+  EXPECT_EQ(split.critical_deg, whole.tilt.critical_deg);
+  EXPECT_EQ(split.holds.size(), whole.tilt.holds.size());
+}
+
+TEST(Tilt, GravityTurnsAboutYWithTheDownSlopeTowardsPlusX) {
+  World w;
+  set_tilt(w, 9.81, 30.0);
+  EXPECT_NEAR(w.gravity.x, 9.81 * 0.5, 1e-12);
+  EXPECT_EQ(w.gravity.y, 0.0);
+  EXPECT_NEAR(w.gravity.z, -9.81 * std::sqrt(3.0) / 2.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace sheetflow
