@@ -18,16 +18,17 @@ void kick(Bodies& b, double h) {
 
 void rotate_about_principal_axis(Quat& q, Vec3& L, const Vec3& inv_inertia, int k, double tau) {
   // The body turns by phi about its axis k; the world angular momentum is unchanged, so its body-frame
-  // components turn by -phi about the same axis.
-  const double phi = L[k] * inv_inertia[k] * tau;
-  const double c = std::cos(phi), s = std::sin(phi);
+  // components turn by -phi about the same axis. One sin/cos pair of phi/2 serves both (double-angle identities).
+  const double half = 0.5 * L[k] * inv_inertia[k] * tau;
+  const double ch = std::cos(half), sh = std::sin(half);
+  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
   const int i = (k + 1) % 3, j = (k + 2) % 3;
   const double li = L[i], lj = L[j];
   L[i] = c * li + s * lj;
   L[j] = -s * li + c * lj;
-  Vec3 axis{};
-  axis[k] = 1.0;
-  q = q * axis_angle(axis, phi);
+  Quat turn{ch, 0.0, 0.0, 0.0};
+  (k == 0 ? turn.x : k == 1 ? turn.y : turn.z) = sh;
+  q = q * turn;
 }
 
 void drift(World& w, double dt) {
