@@ -143,7 +143,7 @@ TEST(StateFile, DamagedFilesAreRefusedNamingFileAndLine) {
       {"no bodies", good.substr(0, good.find('\n', good.find("r1_m,")) + 1),
        file + ":5: the state file holds no bodies"},
       {"empty file", "", file + ": incomplete state file"},
-      {"v1 header under a v2 version line",
+      {"columns of another version",
        replace_first(good, ",Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s", ""),
        file + ":5: unexpected columns"},
   };
@@ -157,20 +157,6 @@ TEST(StateFile, RecordsHoldTheBodyFrameAngularMomentum) {
   const World w = awkward_world();
   const auto r = body_records(w);
   for (std::size_t i = 0; i < r.size(); ++i) EXPECT_EQ(r[i].angular_momentum_body, w.bodies.angular_momentum[i]) << i;
-}
-
-TEST(StateFile, VersionOneFilesReadWithoutAngularMomentum) {
-  TempFolder tmp;
-  write_text(tmp.path() / "v1.csv",
-             "# sheetflow state v1\n# box_lo_m,0,0,0\n# box_hi_m,0.01,0.01,0.03\n# time_s,0.5\n"
-             "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
-             "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s\n"
-             "0.0005,0.0005,0,2650,0,0.001,0.002,0.003,1,0,0,0,0.1,0.2,0.3,1,2,3\n");
-  const StateFile s = read_state_file(tmp.file("v1.csv"));
-  ASSERT_EQ(s.bodies.size(), 1u);
-  EXPECT_EQ(s.time_s, 0.5);
-  EXPECT_EQ(s.bodies[0].angular_velocity_rad_per_s, (Vec3{1.0, 2.0, 3.0}));
-  EXPECT_FALSE(s.bodies[0].angular_momentum_body.has_value());
 }
 
 TEST(StateFile, MissingFileIsRefusedNamingIt) {

@@ -13,14 +13,11 @@ namespace sheetflow {
 
 namespace {
 
-// v1 stopped at the angular velocity; v2 appends the body-frame angular momentum.
-constexpr const char* kColumnsV1 =
-    "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
-    "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s";
+constexpr const char* kVersionLine = "# sheetflow state v2";
 constexpr const char* kColumns =
     "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
     "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s";
-constexpr std::size_t kColumnCountV1 = 18, kColumnCount = 21;
+constexpr std::size_t kColumnCount = 21;
 
 }  // namespace
 
@@ -42,7 +39,7 @@ void write_state_file(const std::string& path, const World& w) {
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return std::string(buf);
   };
-  o << "# sheetflow state v2\n";
+  o << kVersionLine << '\n';
   o << "# box_lo_m," << num(w.box.lo.x) << ',' << num(w.box.lo.y) << ',' << num(w.box.lo.z) << '\n';
   o << "# box_hi_m," << num(w.box.hi.x) << ',' << num(w.box.hi.y) << ',' << num(w.box.hi.z) << '\n';
   o << "# time_s," << num(w.time) << '\n';
@@ -53,7 +50,7 @@ void write_state_file(const std::string& path, const World& w) {
     for (const Vec3& v : {r.position_m}) o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << ',' << num(r.orientation.w) << ',' << num(r.orientation.x) << ',' << num(r.orientation.y) << ','
       << num(r.orientation.z);
-    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.angular_momentum_body.value_or(Vec3{})})
+    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.angular_momentum_body})
       o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << '\n';
   }
@@ -66,8 +63,7 @@ StateFile read_state_file(const std::string& path) {
   StateFile s;
   std::string line;
   std::size_t line_no = 0;
-  int version = 0;
-  bool header = false, have_lo = false, have_hi = false;
+  bool version_ok = false, header = false, have_lo = false, have_hi = false;
   auto fail = [&](const std::string& what) {
     throw std::runtime_error(path + (line_no > 0 ? ":" + std::to_string(line_no) : std::string()) + ": " + what);
   };
@@ -93,8 +89,8 @@ StateFile read_state_file(const std::string& path) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (line == "# sheetflow state v1" || line == "# sheetflow state v2") {
-      version = line.back() - '0';
+    if (line == kVersionLine) {
+      version_ok = true;
       continue;
     }
     if (line.rfind("# box_lo_m,", 0) == 0 || line.rfind("# box_hi_m,", 0) == 0 || line.rfind("# time_s,", 0) == 0) {
@@ -111,16 +107,15 @@ StateFile read_state_file(const std::string& path) {
       continue;
     }
     if (line[0] == '#') continue;
-    if (version == 0) fail("not a sheetflow state file (first line must be `# sheetflow state v2` or v1)");
-    const char* columns = version == 1 ? kColumnsV1 : kColumns;
-    const std::size_t count = version == 1 ? kColumnCountV1 : kColumnCount;
+    if (!version_ok) fail("not a sheetflow state file of this version (first line must be `" + std::string(kVersionLine) + "`)");
     if (!header) {
-      if (line != columns) fail("unexpected columns; expected " + std::string(columns));
+      if (line != kColumns) fail("unexpected columns; expected " + std::string(kColumns));
       header = true;
       continue;
     }
     parse_numbers(line, v);
-    if (v.size() != count) fail("expected " + std::to_string(count) + " values, got " + std::to_string(v.size()));
+    if (v.size() != kColumnCount)
+      fail("expected " + std::to_string(kColumnCount) + " values, got " + std::to_string(v.size()));
     BodyRecord r;
     r.r1_m = v[0];
     r.r2_m = v[1];
@@ -131,10 +126,10 @@ StateFile read_state_file(const std::string& path) {
     r.orientation = {v[8], v[9], v[10], v[11]};
     r.velocity_m_per_s = {v[12], v[13], v[14]};
     r.angular_velocity_rad_per_s = {v[15], v[16], v[17]};
-    if (version >= 2) r.angular_momentum_body = Vec3{v[18], v[19], v[20]};
+    r.angular_momentum_body = {v[18], v[19], v[20]};
     s.bodies.push_back(r);
   }
-  if (version == 0 || !header || !have_lo || !have_hi) {
+  if (!version_ok || !header || !have_lo || !have_hi) {
     line_no = 0;
     fail("incomplete state file (missing version line, box or column header)");
   }

@@ -1,7 +1,6 @@
 // Saves and loads the full body state (final_state.csv), so that a settled bed can start other cases.
 #pragma once
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +15,8 @@ struct BodyRecord {
   Vec3 position_m{}, velocity_m_per_s{}, angular_velocity_rad_per_s{};
   Quat orientation{};
   // Body-frame angular momentum (kg m^2/s), the integrated variable from which the angular velocity is
-  // derived; storing it makes a restored state exact. Absent in v1 files (derived from the angular velocity).
-  std::optional<Vec3> angular_momentum_body;
+  // derived; storing it makes a restored state exact.
+  Vec3 angular_momentum_body{};
 };
 
 struct StateFile {
@@ -29,7 +28,7 @@ struct StateFile {
 std::vector<BodyRecord> body_records(const World& world);
 // Text CSV (format v2) with 17 significant digits (exact round trip); written atomically.
 void write_state_file(const std::string& path, const World& world);
-// Reads v2 and v1 (no angular momentum) files. Throws std::runtime_error naming the file and line of
+// Throws std::runtime_error naming the file and line of
 // anything malformed.
 StateFile read_state_file(const std::string& path);
 

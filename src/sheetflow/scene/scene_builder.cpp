@@ -185,7 +185,7 @@ void restore_state(World& w, const CaseSpec& spec) {
     // Exactly the saved state: add_body renormalises the quaternion and derives the angular momentum from
     // the angular velocity, both of which change the last bits. A hand-edited quaternion stays normalised.
     if (std::abs(norm(r.orientation) - 1.0) < 1e-12) w.bodies.orientation[id] = r.orientation;
-    if (r.angular_momentum_body && !r.frozen) w.bodies.angular_momentum[id] = *r.angular_momentum_body;
+    if (!r.frozen) w.bodies.angular_momentum[id] = r.angular_momentum_body;
     update_derived_state(w, id);
   }
   w.time = s.time_s;
