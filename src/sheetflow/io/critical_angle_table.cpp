@@ -1,6 +1,8 @@
 // CSV and JSON of the critical-angle experiment.
 #include "sheetflow/io/critical_angle_table.hpp"
 
+#include "sheetflow/io/csv_number.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -93,16 +95,9 @@ std::optional<std::vector<CriticalAngleRow>> read_critical_angle_csv(const std::
     std::istringstream s(line);
     std::string cell;
     while (std::getline(s, cell, ',')) {
-      std::size_t used = 0;
-      double x = 0.0;
-      try {
-        x = std::stod(cell, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != cell.size() || cell.empty())
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ": `" + cell + "` is not a number");
-      v.push_back(x);
+      const auto x = parse_csv_number(cell);
+      if (!x) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": `" + cell + "` is not a number");
+      v.push_back(*x);
     }
     if (v.size() != 17) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected 17 columns");
     CriticalAngleRow r;

@@ -1,6 +1,8 @@
 // Diameter-list reader for user-given size distributions.
 #include "sheetflow/io/sizes_csv.hpp"
 
+#include "sheetflow/io/csv_number.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -43,16 +45,10 @@ std::vector<double> read_sizes_csv(const std::string& path) {
       continue;
     }
     if (column >= cells.size()) throw std::runtime_error(where + "row has no `diameter_m` value");
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(cells[column], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != cells[column].size() || !std::isfinite(v) || v <= 0.0)
+    const auto v = parse_csv_number(cells[column]);
+    if (!v || !std::isfinite(*v) || *v <= 0.0)
       throw std::runtime_error(where + "`" + cells[column] + "` is not a positive finite diameter in metres");
-    d.push_back(v);
+    d.push_back(*v);
   }
   if (d.empty()) throw std::runtime_error(path + ": no diameters found (need a `diameter_m` header and rows)");
   return d;

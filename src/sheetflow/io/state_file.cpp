@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sheetflow/io/atomic_file.hpp"
+#include "sheetflow/io/csv_number.hpp"
 
 namespace sheetflow {
 
@@ -72,16 +73,10 @@ StateFile read_state_file(const std::string& path) {
     std::istringstream ss(text);
     std::string cell;
     while (std::getline(ss, cell, ',')) {
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(cell, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != cell.size()) fail("`" + cell + "` is not a number");
-      if (!std::isfinite(v)) fail("non-finite value `" + cell + "`");
-      out.push_back(v);
+      const auto v = parse_csv_number(cell);
+      if (!v) fail("`" + cell + "` is not a number");
+      if (!std::isfinite(*v)) fail("non-finite value `" + cell + "`");
+      out.push_back(*v);
     }
   };
   std::vector<double> v;
