@@ -1,12 +1,13 @@
 // The case files of examples/: each parses, each key carries a comment, and the restart example reads
 // the final state that the settling example writes where its comments say.
 #include <gtest/gtest.h>
+
+#include <cctype>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,8 +45,22 @@ int run_in(const fs::path& dir, const std::string& args, std::string* err = null
 
 // `text` with the value of the first `duration_s = ...` replaced.
 std::string with_duration(const std::string& text, const std::string& seconds) {
-  return std::regex_replace(text, std::regex("duration_s = [0-9.eE+-]+"), "duration_s = " + seconds,
-                            std::regex_constants::format_first_only);
+  const std::string key = "duration_s = ";
+  const auto at = text.find(key);
+  if (at == std::string::npos) return text;
+  const auto value = at + key.size();
+  const auto end = text.find_first_not_of("0123456789.eE+-", value);
+  return text.substr(0, value) + seconds + (end == std::string::npos ? "" : text.substr(end));
+}
+
+// A line that assigns a key: optional indent, a bare key, optional blanks, '='.
+bool is_key_line(const std::string& line) {
+  std::size_t i = line.find_first_not_of(" \t");
+  const std::size_t start = i;
+  while (i < line.size() && (std::isalnum(static_cast<unsigned char>(line[i])) || line[i] == '_')) ++i;
+  if (i == start || start == std::string::npos) return false;
+  i = line.find_first_not_of(" \t", i);
+  return i != std::string::npos && line[i] == '=';
 }
 
 TEST(Examples, TheThreeDocumentedExamplesExist) {
@@ -72,12 +87,11 @@ TEST(Examples, EveryExampleCaseParsesOrOnlyLacksItsInitialState) {
 }
 
 TEST(Examples, EveryKeyOfEveryExampleHasAComment) {
-  const std::regex key_line(R"(^\s*[A-Za-z0-9_]+\s*=.*)");
   for (const fs::path& p : example_cases()) {
     std::istringstream in(read_text(p));
     std::string line, previous;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (std::regex_match(line, key_line)) {
+      if (is_key_line(line)) {
         const bool commented = line.find('#') != std::string::npos || previous.rfind("#", 0) == 0;
         EXPECT_TRUE(commented) << p.filename() << ":" << n << ": " << line;
       }

@@ -5,7 +5,6 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +17,14 @@
 
 namespace sheetflow {
 namespace {
+
+// `text` with the first occurrence of `from` replaced by `to` (the test fails if `from` is absent).
+std::string replace_literal(const std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "no `" << from << "` in the case text";
+  return at == std::string::npos ? text : text.substr(0, at) + to + text.substr(at + from.size());
+}
+
 
 namespace fs = std::filesystem;
 using testing::read_text;
@@ -277,15 +284,15 @@ TEST(RunCommand, BadCasesExitNonZeroNamingTheKeyOnStderr) {
     std::string text;
     std::string part;
   } cases[] = {
-      {"misspelt key", std::regex_replace(good, std::regex("restitution = 0.6"), "restitution = 0.6\nfrction = 0.3"),
+      {"misspelt key", replace_literal(good, "restitution = 0.6", "restitution = 0.6\nfrction = 0.3"),
        "did you mean `material.friction`?"},
-      {"out of range", std::regex_replace(good, std::regex("restitution = 0.6"), "restitution = 1.5"),
+      {"out of range", replace_literal(good, "restitution = 0.6", "restitution = 1.5"),
        "`material.restitution`"},
       {"too many grains",
-       std::regex_replace(good, std::regex("count = 12\nshape = \"sphere\""), "count = 5000\nshape = \"sphere\""),
+       replace_literal(good, "count = 12\nshape = \"sphere\"", "count = 5000\nshape = \"sphere\""),
        "grains[0].count"},
       {"duplicate table", good + "[time]\n", "not valid TOML"},
-      {"dt too large", std::regex_replace(good, std::regex("\\[time\\]\n"), "[time]\ndt_s = 1e-4\n"),
+      {"dt too large", replace_literal(good, "[time]\n", "[time]\ndt_s = 1e-4\n"),
        "time.dt_s = 0.0001 s exceeds t_c/10"},
   };
   for (const auto& c : cases) {
@@ -308,7 +315,7 @@ TEST(RunCommand, MissingCaseFileExitsNonZeroNamingIt) {
 TEST(RunCommand, CaseRefusedWhileBuildingLeavesTheFolderFreeForTheCorrectedCase) {
   TempFolder tmp;
   const std::string good = small_case("out", 0.01);
-  write_text(tmp.path() / "case.toml", std::regex_replace(good, std::regex("count = 12\nshape = \"sphere\""),
+  write_text(tmp.path() / "case.toml", replace_literal(good, "count = 12\nshape = \"sphere\"",
                                                           "count = 5000\nshape = \"sphere\""));
   EXPECT_NE(sheetflow_in(tmp.path(), "run -q case.toml").exit_code, 0);
   write_text(tmp.path() / "case.toml", good);
