@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -12,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "../io/temp_folder.hpp"
+#include "sheetflow_binary.hpp"
 #include "sheetflow/io/case_reader.hpp"
 
 namespace sheetflow {
@@ -34,13 +33,9 @@ std::vector<fs::path> example_cases() {
 }
 
 int run_in(const fs::path& dir, const std::string& args, std::string* err = nullptr) {
-  const fs::path err_file = dir / ".stderr.txt";
-  const std::string command =
-      "cd '" + dir.string() + "' && '" + SHEETFLOW_BINARY + "' " + args + " >/dev/null 2>'" + err_file.string() + "'";
-  const int status = std::system(command.c_str());
-  if (err) *err = read_text(err_file);
-  fs::remove(err_file);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const testing::RunResult r = testing::sheetflow_in(dir, args);
+  if (err) *err = r.err;
+  return r.exit_code;
 }
 
 // `text` with the value of the first `duration_s = ...` replaced.

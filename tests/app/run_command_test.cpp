@@ -1,7 +1,6 @@
 // Runs the built `sheetflow run` on small fast cases: the run folder's files, determinism, restart from a
 // final state, the different-case guard, and refusals that name the key on stderr.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "../io/temp_folder.hpp"
+#include "sheetflow_binary.hpp"
 #include "sheetflow/app/default_case.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/state_file.hpp"
@@ -31,25 +30,8 @@ using testing::read_text;
 using testing::TempFolder;
 using testing::write_text;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `sheetflow ARGS` with `dir` as working directory; stdout and stderr are kept apart.
-RunResult sheetflow_in(const fs::path& dir, const std::string& args) {
-  const fs::path out = dir / ".stdout.txt", err = dir / ".stderr.txt";
-  const std::string command = "cd '" + dir.string() + "' && '" + SHEETFLOW_BINARY + "' " + args + " >'" + out.string() +
-                              "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+using testing::RunResult;
+using testing::sheetflow_in;
 
 // 12 spheres and 12 beach-sand composites dropping onto a rough base in a 6 x 6 mm periodic box.
 std::string small_case(const std::string& directory, double duration_s, int seed = 3) {

@@ -17,6 +17,7 @@
 #include "sheetflow/io/critical_angle_table.hpp"
 #include "sheetflow/io/progress.hpp"
 #include "sheetflow/protocols/critical_angle.hpp"
+#include "sheetflow/scene/scene_builder.hpp"
 
 namespace sheetflow::app {
 
@@ -35,8 +36,10 @@ int run(const Args& a) {
     throw CaseError(a.case_file + ": no [critical_angle] table; this command needs one (see examples/critical_angle/)");
   if (!a.output.empty()) spec.output.directory = a.output;
   const std::vector<CriticalAngleJob> jobs = critical_angle_jobs(spec);
-  // Build the first job's bed now so that a bad case is refused before the folder is touched.
-  (void)case_for_job(spec, jobs.front());
+  // Build the first bed of every shape now, so that a case that cannot be built is refused before the
+  // output folder is touched (and not hours later, at that shape's turn).
+  for (const CriticalAngleJob& job : jobs)
+    if (job.repeat == 0) (void)build_world(case_for_job(spec, job));
   const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite);
   fs::create_directories(dir / "repeats");
 
