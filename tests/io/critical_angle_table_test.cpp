@@ -55,7 +55,7 @@ TEST(CriticalAngleTable, SummaryHasTheMeanAndSampleStandardDeviationPerShape) {
                                            row(0.0, 3, 24.0, std::nan("")), row(1.0, 1, 30.0, 28.0)};
   const std::string json = critical_angle_summary_json(rows);
   EXPECT_NE(json.find("\"critical_angle_deg\": {\"n\": 3, \"mean\": 22, \"sd\": 2}"), std::string::npos) << json;
-  EXPECT_NE(json.find("\"repose_angle_deg\": {\"n\": 2, \"mean\": 18.5, \"sd\": 0.707106781186547"),
+  EXPECT_NE(json.find("\"repose_angle_deg\": {\"n\": 2, \"mean\": 18.5, \"sd\": 0.707106781187}"),
             std::string::npos)
       << json;
   EXPECT_NE(json.find("\"critical_angle_deg\": {\"n\": 1, \"mean\": 30, \"sd\": null}"), std::string::npos) << json;

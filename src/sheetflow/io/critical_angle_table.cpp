@@ -21,7 +21,13 @@ std::string num(double v) {
   return buf;
 }
 
-std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
+// Summaries are for reading: 12 significant digits (the CSV keeps 17).
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
 
 struct Stats {
   std::size_t n = 0;
