@@ -75,6 +75,19 @@ TEST(CriticalAngleCommand, ARerunKeepsFinishedRepeatsAndRunsOnlyTheMissingOnes) 
   EXPECT_TRUE(fs::exists(repeats / "ratio0.5_gamma0.625pi_seed6.csv"));
 }
 
+TEST(CriticalAngleCommand, OverwritingADifferentCaseDropsItsRepeats) {
+  testing::TempFolder tmp;
+  testing::write_text(tmp.path() / "case.toml", kTinyCase);
+  ASSERT_EQ(testing::sheetflow_in(tmp.path(), "critical-angle case.toml --no-plot").exit_code, 0);
+  std::string other = kTinyCase;
+  other.replace(other.find("seed = 5"), 8, "seed = 5\n[material]\nfriction = 0.3");
+  testing::write_text(tmp.path() / "other.toml", other);
+  EXPECT_NE(testing::sheetflow_in(tmp.path(), "critical-angle other.toml --no-plot").exit_code, 0);
+  const testing::RunResult again = testing::sheetflow_in(tmp.path(), "critical-angle other.toml --no-plot --overwrite");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("4 repeats (2 shapes), 4 to run"), std::string::npos) << again.err;
+}
+
 TEST(CriticalAngleCommand, ACaseWithoutACriticalAngleTableIsRefused) {
   testing::TempFolder tmp;
   std::string text = kTinyCase;

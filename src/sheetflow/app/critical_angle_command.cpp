@@ -40,15 +40,21 @@ int run(const Args& a) {
   // output folder is touched (and not hours later, at that shape's turn).
   for (const CriticalAngleJob& job : jobs)
     if (job.repeat == 0) (void)build_world(case_for_job(spec, job));
-  const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite);
+  bool replaced_other = false;
+  const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite, &replaced_other);
+  // Repeats of the case that was overwritten are not results of this one.
+  if (replaced_other) fs::remove_all(dir / "repeats");
   fs::create_directories(dir / "repeats");
 
   std::vector<std::optional<CriticalAngleRow>> rows(jobs.size());
   std::size_t todo = 0;
   for (std::size_t k = 0; k < jobs.size(); ++k) {
     // A repeat finished by an earlier, interrupted invocation is kept, not rerun.
-    if (auto done = read_critical_angle_csv((dir / "repeats" / (jobs[k].name() + ".csv")).string()))
-      rows[k] = done->at(0);
+    // A row is kept only if it is this job's (same shape and seed), as its file name suggests.
+    const auto done = read_critical_angle_csv((dir / "repeats" / (jobs[k].name() + ".csv")).string());
+    if (done && done->size() == 1 && done->front().r2_over_r1 == jobs[k].r2_over_r1 &&
+        done->front().gamma2_rad == jobs[k].gamma2_rad && done->front().seed == jobs[k].seed)
+      rows[k] = done->front();
     else
       ++todo;
   }

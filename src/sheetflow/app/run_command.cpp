@@ -114,7 +114,8 @@ int run(const RunArgs& a) {
   try {
     result = run_for_duration(*sim, spec.time.duration_s, spec.output.interval_s, {&series}, &progress);
   } catch (...) {
-    write_state_file((dir / "final_state.csv").string(), sim->world());
+    // Kept for diagnosis under another name: a state with NaN in it is not a valid initial state.
+    write_state_file((dir / "failed_state.csv").string(), sim->world());
     throw;
   }
   write_state_file((dir / "final_state.csv").string(), sim->world());

@@ -26,21 +26,25 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
   write_file_atomically(path.string(), text);
 }
 
-std::filesystem::path prepare_run_folder(const std::string& dir, const std::string& resolved, bool overwrite) {
+std::filesystem::path prepare_run_folder(const std::string& dir, const std::string& resolved, bool overwrite,
+                                         bool* replaced_other) {
+  if (replaced_other) *replaced_other = false;
   namespace fs = std::filesystem;
   const fs::path p(dir);
   std::error_code ec;
   fs::create_directories(p, ec);
   if (ec) throw std::runtime_error("output folder " + dir + " cannot be created: " + ec.message());
   const fs::path previous = p / "case.resolved.toml";
-  if (fs::exists(previous) && !overwrite) {
+  if (fs::exists(previous)) {
     std::ifstream in(previous);
     std::ostringstream old;
     old << in.rdbuf();
     if (case_body(old.str()) != case_body(resolved)) {
-      throw std::runtime_error("output folder " + dir +
-                               " already holds a run of a different case; choose another folder with --output, "
-                               "or pass --overwrite to replace it");
+      if (!overwrite)
+        throw std::runtime_error("output folder " + dir +
+                                 " already holds a run of a different case; choose another folder with --output, "
+                                 "or pass --overwrite to replace it");
+      if (replaced_other) *replaced_other = true;
     }
   }
   try {

@@ -83,8 +83,8 @@ TimeStepChoice choose_time_step(double tc, double steps_per_contact, std::option
     }
     c.dt = *user_dt;
   } else {
-    if (!(steps_per_contact >= 10.0))
-      throw std::invalid_argument("time.steps_per_contact must be at least 10 (20 or more recommended)");
+    if (!(steps_per_contact >= 20.0))
+      throw std::invalid_argument("time.steps_per_contact must be at least 20");
     c.dt = tc / steps_per_contact;
   }
   return c;

@@ -20,17 +20,17 @@ Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options
   wall_history_.resize(world_.walls.size(), world_.balls.size());
   update_derived_state(world_);
   list_.rebuild(world_);
-  compute_forces();
+  compute_forces(0.0);
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double spring_dt) {
   auto& b = world_.bodies;
   std::fill(b.force.begin(), b.force.end(), Vec3{});
   std::fill(b.torque.begin(), b.torque.end(), Vec3{});
   add_gravity(world_);
   stats_ = std::visit(
       [&](const auto& law) {
-        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, options_.dt);
+        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, spring_dt);
       },
       law_);
 }
@@ -38,7 +38,8 @@ void Simulation::compute_forces() {
 void Simulation::refresh_forces() {
   update_derived_state(world_);
   list_.update(world_);
-  compute_forces();
+  // The state has not advanced: evaluate the forces without adding another v_t dt to the springs.
+  compute_forces(0.0);
 }
 
 void Simulation::step() {
@@ -46,12 +47,10 @@ void Simulation::step() {
   kick(world_.bodies, 0.5 * dt);
   drift(world_, dt);
   list_.update(world_);
-  compute_forces();
+  compute_forces(dt);
   kick(world_.bodies, 0.5 * dt);
   auto& b = world_.bodies;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    b.angular_velocity[i] = rotate(b.orientation[i], hadamard(b.inv_inertia[i], b.angular_momentum[i]));
-  }
+  for (std::size_t i = 0; i < b.size(); ++i) b.angular_velocity[i] = b.angular_velocity_of(i);
   world_.time += dt;
   ++world_.step;
 }

@@ -43,11 +43,13 @@ class Simulation {
   const ContactStats& contact_stats() const { return stats_; }
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
-  // Recomputes forces for the current state (after the world was edited from outside, e.g. gravity tilted).
+  // Recomputes forces for the current state (after the world was edited from outside, e.g. gravity tilted),
+  // leaving the tangential springs as they are: calling it twice changes nothing.
   void refresh_forces();
 
  private:
-  void compute_forces();
+  // spring_dt: time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
+  void compute_forces(double spring_dt);
 
   World world_;
   ContactLaw law_;

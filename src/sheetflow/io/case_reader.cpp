@@ -176,8 +176,6 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   t.require(a.failure_displacement > 0.0, "failure_displacement", "must be positive (grain diameters)");
   t.require(a.repose_step_deg >= 0.0, "repose_step_deg", "must be >= 0 degrees (0: no repose measurement)");
   t.finish();
-  t.require(c.grains.size() == 1, "gamma2",
-            "the critical-angle experiment needs exactly one [[grains]] group (the swept shape replaces its shape)");
   c.critical_angle = a;
 }
 
@@ -273,7 +271,7 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     c.time.skin_fraction = s->number("skin_fraction", c.time.skin_fraction);
     s->require(c.time.duration_s >= 0.0, "duration_s", "must be >= 0 (s)");
     s->require(!c.time.dt_s || *c.time.dt_s > 0.0, "dt_s", "must be positive (s); remove it to derive dt from the contact time");
-    s->require(c.time.steps_per_contact >= 10.0, "steps_per_contact", "must be at least 10 (20 or more recommended)");
+    s->require(c.time.steps_per_contact >= 20.0, "steps_per_contact", "must be at least 20 (SPEC: dt = t_c / N, N >= 20)");
     s->require(c.time.skin_fraction > 0.0 && c.time.skin_fraction <= 1.0, "skin_fraction", "must be in (0, 1]");
     s->finish();
   }
@@ -283,7 +281,11 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
     s->finish();
   }
-  if (auto s = t.table("critical_angle")) read_critical_angle(*s, c);
+  if (auto s = t.table("critical_angle")) {
+    read_critical_angle(*s, c);
+    t.require(c.grains.size() == 1, "grains",
+              "the critical-angle experiment needs exactly one [[grains]] group (the swept shape replaces its shape)");
+  }
   t.finish();
   return c;
 }

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+
+#include "sheetflow/engine/state_check.hpp"
 
 namespace sheetflow {
 
@@ -27,6 +30,7 @@ double hold_and_measure(Simulation& sim, double hold_s, double check_s) {
     const std::uint64_t n = std::min(every, total - done);
     sim.run_steps(n);
     done += n;
+    if (const auto bad = find_non_finite_state(sim.world())) throw std::runtime_error(*bad);
     for (std::size_t i = 0; i < b.size(); ++i) {
       if (b.frozen(i)) continue;
       double dx = b.position[i].x - last_x[i];
@@ -73,7 +77,9 @@ void TiltProtocol::refine(Simulation& sim, double from_deg, TiltResult& r, const
     if (hold_at(sim, angle, HoldRecord::Phase::refine, r, on_hold)) {
       r.failed = true;
       r.failure_deg = angle;
-      r.critical_deg = angle - s_.step_deg;
+      // No critical angle when not even the first angle held (the bed was not stable when the tilt began).
+      const double last = angle - s_.step_deg;
+      r.critical_deg = last >= s_.start_deg - 1e-9 ? last : std::numeric_limits<double>::quiet_NaN();
       return;
     }
   }
@@ -83,7 +89,7 @@ void TiltProtocol::repose(Simulation& sim, TiltResult& r, const HoldCallback& on
   if (!r.failed || s_.repose_step_deg <= 0.0) return;
   for (int k = 1;; ++k) {
     const double angle = r.failure_deg - k * s_.repose_step_deg;
-    if (angle < 0.0) {
+    if (angle < -1e-9) {
       r.repose_deg = 0.0;
       return;
     }

@@ -30,7 +30,7 @@ struct HoldRecord {
 };
 
 struct TiltResult {
-  double critical_deg = std::numeric_limits<double>::quiet_NaN();  // last stable angle
+  double critical_deg = std::numeric_limits<double>::quiet_NaN();  // last stable angle (NaN: none held)
   double failure_deg = std::numeric_limits<double>::quiet_NaN();   // first angle that failed
   double repose_deg = std::numeric_limits<double>::quiet_NaN();    // angle at which motion stopped
   bool failed = false;
@@ -39,12 +39,13 @@ struct TiltResult {
 
 using HoldCallback = std::function<void(const HoldRecord&)>;
 
-// Gravity of magnitude g_m_per_s2 turned by angle about +y so that its x component is positive:
-// the bed falls towards +x (down-slope).
+// Gravity of magnitude g_m_per_s2 turned by angle in the x-z plane (about -y) so that its x component is
+// positive: the bed falls towards +x (down-slope).
 void set_tilt(World& world, double g_m_per_s2, double angle_deg);
 
 // Runs hold_s at the current gravity; returns the mean x displacement of mobile bodies (m), accumulated
-// from minimum-image increments every check interval so that periodic wrapping is not lost.
+// from minimum-image increments every check interval so that periodic wrapping is not lost. Throws
+// std::runtime_error (naming the body) if the state turns non-finite.
 double hold_and_measure(Simulation& sim, double hold_s, double check_interval_s);
 
 class TiltProtocol {

@@ -61,6 +61,10 @@ struct Bodies {
 
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t i) const { return inv_mass[i] == 0.0; }
+  // omega = R(q) I^-1 L_body, the world angular velocity the angular momentum implies (rad/s).
+  Vec3 angular_velocity_of(std::size_t i) const {
+    return rotate(orientation[i], hadamard(inv_inertia[i], angular_momentum[i]));
+  }
 };
 
 // Balls. Each belongs to one body; its centre is the body position plus the rotated body-frame offset.
@@ -77,7 +81,7 @@ struct Balls {
   std::size_t size() const { return body.size(); }
 };
 
-// Descriptive record of each distinct grain shape present (index = Bodies::shape).
+// Shape and density of each body (index = Bodies::shape; one record per body, so polydisperse beds need no lookup).
 struct ShapeRecord {
   double r1 = 0.0, r2 = 0.0, gamma2 = 0.0;  // m, m, rad (gamma2 = 0: sphere of radius r1)
   double density = 0.0;                      // kg/m^3

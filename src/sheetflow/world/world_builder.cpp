@@ -58,7 +58,7 @@ std::uint32_t add_body(World& w, const CompositeShape& shape, double density, co
 void update_derived_state(World& w, std::size_t i) {
   auto& b = w.bodies;
   const Quat& q = b.orientation[i];
-  b.angular_velocity[i] = rotate(q, hadamard(b.inv_inertia[i], b.angular_momentum[i]));
+  b.angular_velocity[i] = b.angular_velocity_of(i);
   b.axis[i] = rotate(q, {0.0, 0.0, 1.0});
   const std::uint32_t end = b.first_ball[i] + b.ball_count[i];
   for (std::uint32_t k = b.first_ball[i]; k < end; ++k) {
