@@ -95,7 +95,9 @@ struct CriticalAngleSpec {
   double settle_s = 1.0;                // settling before the tilt, s
   double step_deg = 0.1;                // fine tilt step
   double hold_s = 1.0;                  // hold at each angle, s
-  double coarse_step_deg = 1.0;         // bracketing step; 0 = plain protocol (fine steps from start_deg)
+  // Bracketing step; 0 = plain protocol (fine steps from start_deg), the default: bracketing was measured
+  // to change the angle (docs/VALIDATION.md §4).
+  double coarse_step_deg = 0.0;
   double start_deg = 0.0;               // first angle of the tilt
   double max_deg = 60.0;                // give up above this angle
   double failure_displacement = 0.1;    // mean down-slope displacement during one hold, in grain diameters

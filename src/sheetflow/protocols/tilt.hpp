@@ -13,7 +13,7 @@ namespace sheetflow {
 struct TiltSettings {
   double step_deg = 0.1;          // fine step
   double hold_s = 1.0;            // hold at each angle
-  double coarse_step_deg = 1.0;   // bracketing step; 0 = plain protocol
+  double coarse_step_deg = 0.0;   // bracketing step; 0 = plain protocol
   double start_deg = 0.0;
   double max_deg = 60.0;
   double failure_displacement_m = 0.0;  // mean down-slope displacement of mobile bodies in one hold
