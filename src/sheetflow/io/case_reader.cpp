@@ -38,7 +38,7 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
   auto& c = m.contact;
   m.density_kg_per_m3 = t.number("density_kg_per_m3", m.density_kg_per_m3);
   c.normal_stiffness = t.number("normal_stiffness_N_per_m", c.normal_stiffness);
-  c.tangential_stiffness = t.number("tangential_stiffness_N_per_m", 2.0 / 7.0 * c.normal_stiffness);
+  c.tangential_stiffness = t.number("tangential_stiffness_N_per_m", kDefaultTangentialToNormalStiffness * c.normal_stiffness);
   c.restitution = t.number("restitution", c.restitution);
   c.friction = t.number("friction", c.friction);
   c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
@@ -200,7 +200,7 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
   }
   if (auto d = t.table("domain")) read_domain(*d, c.domain);
   if (auto m = t.table("material")) read_material(*m, c.material);
-  else c.material.contact.tangential_stiffness = 2.0 / 7.0 * c.material.contact.normal_stiffness;
+  else c.material.contact.tangential_stiffness = kDefaultTangentialToNormalStiffness * c.material.contact.normal_stiffness;
   if (auto k = t.table("contact")) {
     k->choice("law", {"linear_spring_dashpot"});
     c.contact.hidden_cap_filter = k->boolean("hidden_cap_filter").value_or(true);

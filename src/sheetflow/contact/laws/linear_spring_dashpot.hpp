@@ -9,6 +9,9 @@
 
 namespace sheetflow {
 
+// k_t / k_n when the tangential stiffness is not set (SPEC §3).
+inline constexpr double kDefaultTangentialToNormalStiffness = 2.0 / 7.0;
+
 struct LinearSpringDashpotParams {
   double normal_stiffness = 9.0e3;        // k_n, N/m
   double tangential_stiffness = 0.0;      // k_t, N/m; <= 0 means (2/7) k_n
@@ -23,7 +26,8 @@ class LinearSpringDashpot {
  public:
   explicit LinearSpringDashpot(const LinearSpringDashpotParams& p)
       : kn_(p.normal_stiffness),
-        kt_(p.tangential_stiffness > 0.0 ? p.tangential_stiffness : 2.0 / 7.0 * p.normal_stiffness),
+        kt_(p.tangential_stiffness > 0.0 ? p.tangential_stiffness
+                                           : kDefaultTangentialToNormalStiffness * p.normal_stiffness),
         two_beta_sqrt_kn_(2.0 * damping_factor(p.restitution) * std::sqrt(p.normal_stiffness)),
         mu_(p.friction),
         gt_ratio_(p.tangential_damping_ratio) {}
