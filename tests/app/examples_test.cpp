@@ -70,7 +70,7 @@ TEST(Examples, EveryExampleCaseParsesOrOnlyLacksItsInitialState) {
   for (const fs::path& p : cases) {
     try {
       const CaseSpec c = read_case_file(p.string());
-      EXPECT_FALSE(c.grains.empty() && c.initial_state_file.empty()) << p;
+      EXPECT_FALSE(c.grains.empty() && c.initial_state_file.empty() && !c.fluid) << p;  // a fluid may run alone
     } catch (const CaseError& e) {
       // Only a state file that no run has written yet is allowed to be missing.
       const std::string m = e.what();

@@ -81,8 +81,8 @@ int run(const Args& a) {
                               : h.phase == HoldRecord::Phase::refine ? "refine "
                                                                      : "repose ";
           std::lock_guard<std::mutex> lock(mutex);
-          std::fprintf(stderr, "  [%zu/%zu %s] %s %5.2f deg  mean down-slope displacement %.3g m%s\n", k + 1,
-                       jobs.size(), job.name().c_str(), phase, h.angle_deg, h.mean_displacement_m,
+          std::fprintf(stderr, "  [%zu/%zu %s] %s %5.2f deg  held %.2f s  mean down-slope displacement %.3g m%s\n",
+                       k + 1, jobs.size(), job.name().c_str(), phase, h.angle_deg, h.held_s, h.mean_displacement_m,
                        h.moved ? "  (moving)" : "");
         };
         const CriticalAngleOutcome out = run_critical_angle_job(spec, job, on_hold);

@@ -1,16 +1,20 @@
 // `sheetflow run [CASE.toml]`: a dry DEM run of a case file (or of the built-in default case).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/default_case.hpp"
 #include "sheetflow/app/run_folder.hpp"
 #include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/fluid_writer.hpp"
 #include "sheetflow/io/progress.hpp"
 #include "sheetflow/io/state_file.hpp"
 #include "sheetflow/io/time_series_writer.hpp"
@@ -47,6 +51,15 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
+// A JSON number, or null for what is undefined (a fluid-only run has no contact duration).
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
+}
+
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
                          const TimedRunResult& r, std::size_t mobile, std::size_t fixed) {
   const World& w = sim.world();
@@ -61,8 +74,8 @@ std::string summary_json(const CaseSpec& spec, const Simulation& sim, const Engi
     << "  \"fixed_bodies\": " << fixed << ",\n"
     << "  \"balls\": " << w.balls.size() << ",\n"
     << "  \"dt_s\": " << setup.time_step.dt << ",\n"
-    << "  \"contact_duration_s\": " << setup.time_step.contact_duration << ",\n"
-    << "  \"steps_per_contact\": " << setup.time_step.steps_per_contact() << ",\n"
+    << "  \"contact_duration_s\": " << json_number(setup.time_step.contact_duration) << ",\n"
+    << "  \"steps_per_contact\": " << json_number(setup.time_step.steps_per_contact()) << ",\n"
     << "  \"steps\": " << r.steps << ",\n"
     << "  \"simulated_time_s\": " << w.time << ",\n"
     << "  \"wall_seconds\": " << r.wall_seconds << ",\n"
@@ -100,7 +113,10 @@ int run(const RunArgs& a) {
   EngineSetup setup;
   auto sim = make_simulation(spec, std::move(world), &setup);
   const std::filesystem::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
-  if (!a.quiet) {
+  if (!a.quiet && mobile == 0) {
+    std::fprintf(stderr, "%s\n  no mobile body (%zu fixed): the fluid alone; dt = %.4g s; %.4g s to simulate\n",
+                 spec.title.c_str(), fixed, setup.time_step.dt, spec.time.duration_s);
+  } else if (!a.quiet) {
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies, %zu fixed, %zu balls; dt = %.4g s = t_c/%.1f (contact duration t_c = %.4g s "
                  "of the lightest pair, m* = %.4g kg); %.4g s to simulate\n",
@@ -109,10 +125,16 @@ int run(const RunArgs& a) {
                  spec.time.duration_s);
   }
   TimeSeriesWriter series((dir / "timeseries.csv").string());
+  std::vector<Observer*> observers{&series};
+  std::optional<FluidWriter> fluid;
+  if (sim->fluid()) {
+    fluid.emplace((dir / "fluid_profiles.csv").string(), (dir / "fluid_series.csv").string());
+    observers.push_back(&*fluid);
+  }
   Progress progress("run", spec.time.duration_s, a.quiet);
   TimedRunResult result;
   try {
-    result = run_for_duration(*sim, spec.time.duration_s, spec.output.interval_s, {&series}, &progress);
+    result = run_for_duration(*sim, spec.time.duration_s, spec.output.interval_s, observers, &progress);
   } catch (...) {
     // Kept for diagnosis under another name: a state with NaN in it is not a valid initial state.
     write_state_file((dir / "failed_state.csv").string(), sim->world());
@@ -125,7 +147,8 @@ int run(const RunArgs& a) {
                  static_cast<unsigned long long>(result.steps), result.wall_seconds,
                  static_cast<double>(result.steps * sim->world().bodies.size()) / std::max(1e-9, result.wall_seconds));
   }
-  std::cout << "results: " << dir.string() << "/ (case.resolved.toml, timeseries.csv, final_state.csv, summary.json)\n";
+  std::cout << "results: " << dir.string() << "/ (case.resolved.toml, timeseries.csv, final_state.csv, summary.json"
+            << (fluid ? ", fluid_profiles.csv, fluid_series.csv" : "") << ")\n";
   return 0;
 }
 
@@ -133,7 +156,7 @@ int run(const RunArgs& a) {
 
 void add_run_command(CLI::App& cli) {
   auto args = std::make_shared<RunArgs>();
-  CLI::App* sub = cli.add_subcommand("run", "Run a dry DEM case (the built-in default case when CASE is omitted)");
+  CLI::App* sub = cli.add_subcommand("run", "Run a case: grains, with or without a fluid, or the fluid alone (the built-in default case when CASE is omitted)");
   sub->add_option("case", args->case_file, "Case file (TOML)")->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Output folder (overrides output.directory)");
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different run");

@@ -118,7 +118,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
         continue;
       }
       const Vec3 vc = bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm);
-      const Vec3 f = law.force(overlap, n, vc, bodies.mass[bi], wall_springs[i], dt);
+      const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt);
       bodies.force[bi] += f;
       bodies.torque[bi] += cross(arm, f);
       ++stats.contacts;

@@ -10,44 +10,49 @@
 
 namespace sheetflow {
 
-Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options)
-    : world_(std::move(world)), law_(std::move(law)), options_(options) {
+Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options, std::optional<FluidCoupling> fluid)
+    : world_(std::move(world)), law_(std::move(law)), options_(options), fluid_(std::move(fluid)) {
   if (!(options_.dt > 0.0)) throw std::invalid_argument("time step dt must be positive");
   double max_radius = 0.0;
   for (const double r : world_.balls.radius) max_radius = std::max(max_radius, r);
-  if (max_radius <= 0.0) throw std::invalid_argument("the world has no balls");
-  list_.configure(world_, options_.skin, max_radius);
+  if (max_radius <= 0.0 && !fluid_) throw std::invalid_argument("the world has no balls");
+  if (max_radius > 0.0) list_.configure(world_, options_.skin, max_radius);
   wall_history_.resize(world_.walls.size(), world_.balls.size());
+  if (fluid_) fluid_->attach(world_);
   update_derived_state(world_);
-  list_.rebuild(world_);
-  compute_forces(0.0);
+  if (has_balls()) list_.rebuild(world_);
+  compute_forces(0.0, world_.time);
 }
 
-void Simulation::compute_forces(double spring_dt) {
+void Simulation::compute_forces(double step_dt, double t) {
   auto& b = world_.bodies;
   std::fill(b.force.begin(), b.force.end(), Vec3{});
   std::fill(b.torque.begin(), b.torque.end(), Vec3{});
   add_gravity(world_);
-  stats_ = std::visit(
+  if (has_balls())
+    stats_ = std::visit(
       [&](const auto& law) {
-        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, spring_dt);
+        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt);
       },
       law_);
+  // Last: the added-mass reaction on the fluid needs each body's total force.
+  if (fluid_) fluid_->add_forces(world_, t, step_dt);
 }
 
 void Simulation::refresh_forces() {
   update_derived_state(world_);
-  list_.update(world_);
+  if (has_balls()) list_.update(world_);
   // The state has not advanced: evaluate the forces without adding another v_t dt to the springs.
-  compute_forces(0.0);
+  compute_forces(0.0, world_.time);
 }
 
 void Simulation::step() {
   const double dt = options_.dt;
   kick(world_.bodies, 0.5 * dt);
   drift(world_, dt);
-  list_.update(world_);
-  compute_forces(dt);
+  if (has_balls()) list_.update(world_);
+  compute_forces(dt, world_.time + dt);
+  if (fluid_) fluid_->advance(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt);
   auto& b = world_.bodies;
   for (std::size_t i = 0; i < b.size(); ++i) b.angular_velocity[i] = b.angular_velocity_of(i);

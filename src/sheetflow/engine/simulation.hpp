@@ -2,11 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <variant>
 
 #include "sheetflow/contact/contact_forces.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/coupling/fluid_particle_forces.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -29,9 +31,11 @@ struct Energies {
 
 class Simulation {
  public:
-  Simulation(World world, ContactLaw law, const EngineOptions& options);
+  // With a fluid, the grains are coupled to it (SPEC §5) and it advances with them.
+  Simulation(World world, ContactLaw law, const EngineOptions& options, std::optional<FluidCoupling> fluid = {});
 
-  // Advances by one time step dt: half kick, drift, neighbour update, forces, half kick.
+  // Advances by one time step dt: half kick, drift, neighbour update, forces (gravity, contacts, fluid),
+  // fluid step, half kick.
   void step();
   void run_steps(std::uint64_t n) {
     for (std::uint64_t k = 0; k < n; ++k) step();
@@ -43,13 +47,16 @@ class Simulation {
   const ContactStats& contact_stats() const { return stats_; }
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
+  const FluidCoupling* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
+  bool has_balls() const { return world_.balls.size() > 0; }
   // Recomputes forces for the current state (after the world was edited from outside, e.g. gravity tilted),
   // leaving the tangential springs as they are: calling it twice changes nothing.
   void refresh_forces();
 
  private:
-  // spring_dt: time over which the tangential springs advance (dt in a step, 0 when only re-evaluating).
-  void compute_forces(double spring_dt);
+  // step_dt: the step the forces end (dt; 0 when only re-evaluating: springs and fluid do not advance);
+  // t_s: the time the forces are for.
+  void compute_forces(double step_dt, double t_s);
 
   World world_;
   ContactLaw law_;
@@ -57,6 +64,7 @@ class Simulation {
   NeighbourList list_;
   WallHistory wall_history_;
   ContactStats stats_;
+  std::optional<FluidCoupling> fluid_;
 };
 
 }  // namespace sheetflow

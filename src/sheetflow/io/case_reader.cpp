@@ -1,6 +1,7 @@
 // The one place that reads case-file TOML (DESIGN.md): keys, types, ranges and defaults of a dry case.
 #include "sheetflow/io/case_reader.hpp"
 
+#include "sheetflow/io/csv_columns.hpp"
 #include "sheetflow/io/sizes_csv.hpp"
 #include "sheetflow/shape/composite_shape.hpp"
 
@@ -27,10 +28,14 @@ void read_domain(TomlTableReader& t, DomainSpec& d) {
   d.length_y_m = t.number("length_y_m", d.length_y_m);
   d.height_m = t.number("height_m", d.height_m);
   d.gravity_m_per_s2 = t.vec3("gravity_m_per_s2").value_or(d.gravity_m_per_s2);
+  d.bed_slope = t.number("bed_slope", d.bed_slope);
   t.require(d.length_x_m > 0.0, "length_x_m", "must be positive (m)");
   t.require(d.length_y_m > 0.0, "length_y_m", "must be positive (m)");
   t.require(d.height_m > 0.0, "height_m", "must be positive (m)");
   t.require(is_finite(d.gravity_m_per_s2), "gravity_m_per_s2", "must be finite (m/s^2)");
+  t.require(std::abs(d.bed_slope) <= 1.0, "bed_slope", "must be tan(beta) in [-1, 1] (King's tunnel: -0.096 to 0.16)");
+  t.require(d.bed_slope == 0.0 || (d.gravity_m_per_s2.x == 0.0 && d.gravity_m_per_s2.y == 0.0), "bed_slope",
+            "needs a vertical gravity_m_per_s2 (the slope turns it); give one or the other");
   t.finish();
 }
 
@@ -147,6 +152,81 @@ std::vector<double> numbers_or_angles(TomlTableReader& t, const std::string& key
   return out;
 }
 
+void read_free_stream(TomlTableReader& t, FreeStreamSpec& f, const std::string& base_dir) {
+  const auto kind = t.choice("kind", {"none", "sine", "half_sine_pulse", "series", "steady"}).value_or("none");
+  f.kind = kind == "sine"              ? FreeStreamKind::sine
+           : kind == "half_sine_pulse" ? FreeStreamKind::half_sine_pulse
+           : kind == "series"          ? FreeStreamKind::series
+           : kind == "steady"          ? FreeStreamKind::steady
+                                       : FreeStreamKind::none;
+  const bool wave = f.kind == FreeStreamKind::sine || f.kind == FreeStreamKind::half_sine_pulse;
+  const std::string why = "it does not apply to kind = \"" + kind + "\"";
+  if (!wave) t.forbid("amplitude_m_per_s", why);
+  if (!wave) t.forbid("period_s", why);
+  if (f.kind != FreeStreamKind::sine) t.forbid("phase_rad", why);
+  if (f.kind != FreeStreamKind::steady) t.forbid("pressure_gradient_m_per_s2", why);
+  if (f.kind != FreeStreamKind::series) t.forbid("file", why);
+  f.amplitude_m_per_s = t.number("amplitude_m_per_s", f.amplitude_m_per_s);
+  f.period_s = t.number("period_s", f.period_s);
+  f.phase_rad = t.angle("phase_rad").value_or(f.phase_rad);
+  f.pressure_gradient_m_per_s2 = t.number("pressure_gradient_m_per_s2", f.pressure_gradient_m_per_s2);
+  t.require(std::isfinite(f.amplitude_m_per_s), "amplitude_m_per_s", "must be finite (m/s)");
+  t.require(f.period_s > 0.0, "period_s", "must be positive (s)");
+  if (f.kind == FreeStreamKind::series) {
+    const auto file = t.string("file");
+    t.require(file.has_value() && !file->empty(), "file",
+              "missing: a CSV with columns time_s and velocity_m_per_s (a relative path is relative to the case file)");
+    f.series_file = resolve_path(*file, base_dir);
+    std::vector<std::vector<double>> cols;
+    try {
+      cols = read_csv_columns(f.series_file, {"time_s", "velocity_m_per_s"}, "free-stream series");
+    } catch (const std::runtime_error& e) {
+      t.require(false, "file", e.what());
+    }
+    f.series_time_s = cols[0];
+    f.series_velocity_m_per_s = cols[1];
+    t.require(f.series_time_s.size() >= 2, "file", f.series_file + ": needs at least two rows (time_s, velocity_m_per_s)");
+    for (std::size_t k = 1; k < f.series_time_s.size(); ++k)
+      t.require(f.series_time_s[k] > f.series_time_s[k - 1], "file",
+                f.series_file + ": time_s must increase from row to row (row " + std::to_string(k + 1) + " does not)");
+  }
+  t.finish();
+}
+
+void read_fluid(TomlTableReader& t, FluidSpec& f, const std::string& base_dir) {
+  auto& c = f.column;
+  if (const auto n = t.integer("slabs")) {
+    t.require(*n >= 1 && *n <= 1000000, "slabs", "must be between 1 and 1000000");
+    c.slabs = static_cast<std::size_t>(*n);
+  }
+  c.slab_thickness_m = t.number("slab_thickness_m", c.slab_thickness_m);
+  c.density_kg_per_m3 = t.number("density_kg_per_m3", c.density_kg_per_m3);
+  c.kinematic_viscosity_m2_per_s = t.number("kinematic_viscosity_m2_per_s", c.kinematic_viscosity_m2_per_s);
+  c.mixing_length = t.boolean("mixing_length").value_or(c.mixing_length);
+  c.von_karman = t.number("von_karman", c.von_karman);
+  c.packed_concentration = t.number("packed_concentration", c.packed_concentration);
+  const auto top = t.choice("top", {"stress_free", "free_stream"}).value_or("stress_free");
+  c.top = top == "free_stream" ? FluidTop::free_stream : FluidTop::stress_free;
+  auto& k = f.coupling;
+  k.added_mass_coefficient = t.number("added_mass_coefficient", k.added_mass_coefficient);
+  k.concentration_cap = t.number("concentration_cap", k.concentration_cap);
+  const auto rule = t.choice("concentration_rule", {"centre_of_mass", "volume_slice"}).value_or("centre_of_mass");
+  k.rule = rule == "volume_slice" ? ConcentrationRule::volume_slice : ConcentrationRule::centre_of_mass;
+  t.require(c.slab_thickness_m > 0.0, "slab_thickness_m", "must be positive (m; the paper uses 0.001)");
+  t.require(c.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; water is 1000)");
+  t.require(c.kinematic_viscosity_m2_per_s > 0.0, "kinematic_viscosity_m2_per_s", "must be positive (m^2/s; water is 1e-6)");
+  t.require(c.von_karman > 0.0 && c.von_karman < 1.0, "von_karman", "must be in (0, 1) (0.41)");
+  t.require(c.packed_concentration > 0.0 && c.packed_concentration < 1.0, "packed_concentration", "must be in (0, 1) (0.6)");
+  t.require(k.added_mass_coefficient >= 0.0 && k.added_mass_coefficient <= 10.0, "added_mass_coefficient",
+            "must be in [0, 10] (0.5 for a sphere)");
+  t.require(k.concentration_cap > 0.0 && k.concentration_cap < 0.79, "concentration_cap",
+            "must be in (0, 0.79): c* = (1 - c - c^2/3)^(-5/2) diverges at c = 0.791");
+  if (auto s = t.table("free_stream")) read_free_stream(*s, f.free_stream, base_dir);
+  t.require(f.free_stream.kind != FreeStreamKind::none || c.top != FluidTop::free_stream, "top",
+            "\"free_stream\" needs a [fluid.free_stream] with a kind other than \"none\"");
+  t.finish();
+}
+
 void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   CriticalAngleSpec a;
   a.gamma2_rad = numbers_or_angles(t, "gamma2", a.gamma2_rad, true);
@@ -166,6 +246,9 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   a.max_deg = t.number("max_deg", a.max_deg);
   a.failure_displacement = t.number("failure_displacement", a.failure_displacement);
   a.repose_step_deg = t.number("repose_step_deg", a.repose_step_deg);
+  a.rest_speed = t.number("rest_speed", a.rest_speed);
+  a.end_hold_at_rest = t.boolean("end_hold_at_rest").value_or(a.end_hold_at_rest);
+  a.min_hold_s = t.number("min_hold_s", std::min(a.min_hold_s, a.hold_s));
   t.require(a.settle_s >= 0.0, "settle_s", "must be >= 0 (s)");
   t.require(a.step_deg > 0.0 && a.step_deg <= 10.0, "step_deg", "must be in (0, 10] degrees");
   t.require(a.hold_s > 0.0, "hold_s", "must be positive (s)");
@@ -175,6 +258,10 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   t.require(a.max_deg > 0.0 && a.max_deg < 90.0, "max_deg", "must be in (0, 90) degrees");
   t.require(a.failure_displacement > 0.0, "failure_displacement", "must be positive (grain diameters)");
   t.require(a.repose_step_deg >= 0.0, "repose_step_deg", "must be >= 0 degrees (0: no repose measurement)");
+  t.require(a.rest_speed >= 0.0 && a.rest_speed < a.failure_displacement, "rest_speed",
+            "must be in [0, failure_displacement) grain diameters per second (0: never test for rest)");
+  t.require(!a.end_hold_at_rest || a.rest_speed > 0.0, "end_hold_at_rest", "needs rest_speed > 0");
+  t.require(a.min_hold_s >= 0.0 && a.min_hold_s <= a.hold_s, "min_hold_s", "must be in [0, hold_s] (s)");
   t.finish();
   c.critical_angle = a;
 }
@@ -262,8 +349,12 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
                "no state file " + c.initial_state_file +
                    " (a relative path is relative to the case file's folder); run the case that writes it first");
   }
-  t.require(!c.grains.empty() || !c.initial_state_file.empty(), "grains",
-            "the case has no bodies: add a [[grains]] group or an [initial_state]");
+  if (auto f = t.table("fluid")) {
+    c.fluid.emplace();
+    read_fluid(*f, *c.fluid, base_dir);
+  }
+  t.require(!c.grains.empty() || !c.initial_state_file.empty() || c.fluid, "grains",
+            "the case has no bodies: add a [[grains]] group or an [initial_state] (or a [fluid] for a fluid-only run)");
   if (auto s = t.table("time")) {
     c.time.duration_s = s->number("duration_s", c.time.duration_s);
     c.time.dt_s = s->number("dt_s");
@@ -312,7 +403,8 @@ std::string write_case_toml(const CaseSpec& c) {
   root.insert("domain", toml::table{{"length_x_m", c.domain.length_x_m},
                                     {"length_y_m", c.domain.length_y_m},
                                     {"height_m", c.domain.height_m},
-                                    {"gravity_m_per_s2", to_array(c.domain.gravity_m_per_s2)}});
+                                    {"gravity_m_per_s2", to_array(c.domain.gravity_m_per_s2)},
+                                    {"bed_slope", c.domain.bed_slope}});
   const auto& k = c.material.contact;
   root.insert("material", toml::table{{"density_kg_per_m3", c.material.density_kg_per_m3},
                                       {"normal_stiffness_N_per_m", k.normal_stiffness},
@@ -375,6 +467,43 @@ std::string write_case_toml(const CaseSpec& c) {
   if (c.time.dt_s) time.insert("dt_s", *c.time.dt_s);
   root.insert("time", time);
   root.insert("output", toml::table{{"interval_s", c.output.interval_s}, {"directory", c.output.directory}});
+  if (const auto& f = c.fluid) {
+    const auto& col = f->column;
+    const auto& cp = f->coupling;
+    toml::table fluid{{"slabs", static_cast<std::int64_t>(col.slabs)},
+                      {"slab_thickness_m", col.slab_thickness_m},
+                      {"density_kg_per_m3", col.density_kg_per_m3},
+                      {"kinematic_viscosity_m2_per_s", col.kinematic_viscosity_m2_per_s},
+                      {"mixing_length", col.mixing_length},
+                      {"von_karman", col.von_karman},
+                      {"packed_concentration", col.packed_concentration},
+                      {"top", col.top == FluidTop::free_stream ? "free_stream" : "stress_free"},
+                      {"added_mass_coefficient", cp.added_mass_coefficient},
+                      {"concentration_cap", cp.concentration_cap},
+                      {"concentration_rule", cp.rule == ConcentrationRule::volume_slice ? "volume_slice" : "centre_of_mass"}};
+    const auto& fs = f->free_stream;
+    toml::table stream;
+    switch (fs.kind) {
+      case FreeStreamKind::none:
+        stream.insert("kind", "none");
+        break;
+      case FreeStreamKind::sine:
+        stream = toml::table{{"kind", "sine"}, {"amplitude_m_per_s", fs.amplitude_m_per_s}, {"period_s", fs.period_s},
+                             {"phase_rad", fs.phase_rad}};
+        break;
+      case FreeStreamKind::half_sine_pulse:
+        stream = toml::table{{"kind", "half_sine_pulse"}, {"amplitude_m_per_s", fs.amplitude_m_per_s}, {"period_s", fs.period_s}};
+        break;
+      case FreeStreamKind::series:
+        stream = toml::table{{"kind", "series"}, {"file", fs.series_file}};
+        break;
+      case FreeStreamKind::steady:
+        stream = toml::table{{"kind", "steady"}, {"pressure_gradient_m_per_s2", fs.pressure_gradient_m_per_s2}};
+        break;
+    }
+    fluid.insert("free_stream", stream);
+    root.insert("fluid", fluid);
+  }
   if (const auto& a = c.critical_angle) {
     toml::array g2, ratio;
     for (const double g : a->gamma2_rad) g2.push_back(g);
@@ -389,7 +518,10 @@ std::string write_case_toml(const CaseSpec& c) {
                                               {"start_deg", a->start_deg},
                                               {"max_deg", a->max_deg},
                                               {"failure_displacement", a->failure_displacement},
-                                              {"repose_step_deg", a->repose_step_deg}});
+                                              {"repose_step_deg", a->repose_step_deg},
+                                              {"rest_speed", a->rest_speed},
+                                              {"end_hold_at_rest", a->end_hold_at_rest},
+                                              {"min_hold_s", a->min_hold_s}});
   }
   std::ostringstream out;
   out << "# Resolved case: every key with its value, defaults made explicit (sheetflow " SHEETFLOW_VERSION ").\n";

@@ -8,6 +8,8 @@
 
 #include "sheetflow/contact/contact_forces.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
+#include "sheetflow/coupling/fluid_particle_forces.hpp"
+#include "sheetflow/fluid/fluid_column.hpp"
 #include "sheetflow/math/vec3.hpp"
 
 namespace sheetflow {
@@ -17,6 +19,9 @@ struct DomainSpec {
   double length_y_m = 0.01;  // periodic
   double height_m = 0.03;    // z from 0 to height
   Vec3 gravity_m_per_s2{0.0, 0.0, -9.81};
+  // tan β of the bed (SPEC §5): gravity is turned about y so that it gains a +x (down-slope) component
+  // g sin β; the fluid column feels no gravity, so only the grains' buoyant weight turns.
+  double bed_slope = 0.0;
 };
 
 struct MaterialSpec {
@@ -87,6 +92,24 @@ struct OutputSpec {
   std::string directory = "runs/case";
 };
 
+// The free stream U∞(t) above the boundary layer; its derivative drives the column (SPEC §4).
+enum class FreeStreamKind { none, sine, half_sine_pulse, series, steady };
+struct FreeStreamSpec {
+  FreeStreamKind kind = FreeStreamKind::none;
+  double amplitude_m_per_s = 1.18;   // U (sine and half-sine pulse)
+  double period_s = 4.64;            // T; the pulse lasts T/2, then the fluid is driven no more
+  double phase_rad = 0.0;            // sine: U∞ = U sin(2π t/T + phase)
+  double pressure_gradient_m_per_s2 = 0.0;  // steady: G = dU∞/dt = −(1/ρ) ∂p/∂x, constant
+  std::string series_file;           // series: CSV with columns time_s, velocity_m_per_s
+  std::vector<double> series_time_s, series_velocity_m_per_s;  // its contents, read by the case reader
+};
+
+struct FluidSpec {
+  FluidColumnSettings column;
+  CouplingSettings coupling;
+  FreeStreamSpec free_stream;
+};
+
 // The tilting-bed experiment (SPEC §6): shapes swept, repeats, and the tilt protocol.
 struct CriticalAngleSpec {
   std::vector<double> gamma2_rad{0.0};  // each with each r2_over_r1; 0 = sphere
@@ -102,6 +125,10 @@ struct CriticalAngleSpec {
   double max_deg = 60.0;                // give up above this angle
   double failure_displacement = 0.1;    // mean down-slope displacement during one hold, in grain diameters
   double repose_step_deg = 0.1;         // step back after failure; 0 = no repose measurement
+  // At rest: no grain moved faster than rest_speed (grain diameters per second) over two check intervals.
+  double rest_speed = 0.001;
+  bool end_hold_at_rest = false;        // end each hold once the bed is at rest (not before min_hold_s)
+  double min_hold_s = 0.1;
 };
 
 struct CaseSpec {
@@ -119,6 +146,7 @@ struct CaseSpec {
   TimeSpec time;
   OutputSpec output;
   std::optional<CriticalAngleSpec> critical_angle;
+  std::optional<FluidSpec> fluid;
 };
 
 }  // namespace sheetflow

@@ -126,13 +126,13 @@ std::optional<std::vector<CriticalAngleRow>> read_critical_angle_csv(const std::
 
 std::string holds_csv(const TiltResult& t, double d_n) {
   std::ostringstream o;
-  o << "phase,angle_deg,mean_downslope_displacement_m,mean_downslope_displacement_over_d,moved\n";
+  o << "phase,angle_deg,mean_downslope_displacement_m,mean_downslope_displacement_over_d,moved,held_s,rest_at_s\n";
   for (const HoldRecord& h : t.holds) {
     const char* phase = h.phase == HoldRecord::Phase::bracket ? "bracket"
                         : h.phase == HoldRecord::Phase::refine ? "refine"
                                                                : "repose";
     o << phase << ',' << num(h.angle_deg) << ',' << num(h.mean_displacement_m) << ',' << num(h.mean_displacement_m / d_n)
-      << ',' << (h.moved ? 1 : 0) << '\n';
+      << ',' << (h.moved ? 1 : 0) << ',' << num(h.held_s) << ',' << num(h.rest_at_s) << '\n';
   }
   return o.str();
 }

@@ -1,15 +1,14 @@
-// Rewrites the whole series atomically at each output, so a kill never leaves a torn row.
+// Energies and contact statistics at every output time.
 #include "sheetflow/io/time_series_writer.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
 #include "sheetflow/engine/simulation.hpp"
-#include "sheetflow/io/atomic_file.hpp"
 
 namespace sheetflow {
 
-TimeSeriesWriter::TimeSeriesWriter(std::string path) : path_(std::move(path)) { rows_ = std::string(header()) + "\n"; }
+TimeSeriesWriter::TimeSeriesWriter(std::string path) : file_(std::move(path), header()) {}
 
 const char* TimeSeriesWriter::header() {
   return "time_s,step,kinetic_translational_J,kinetic_rotational_J,potential_J,total_energy_J,contacts,"
@@ -36,12 +35,13 @@ void TimeSeriesWriter::observe(const Simulation& sim) {
                 mobile ? static_cast<double>(c.mobile_ends) / static_cast<double>(mobile) : 0.0,
                 c.max_overlap_ratio, vmax, static_cast<unsigned long long>(sim.neighbours().rebuild_count()),
                 static_cast<unsigned long long>(c.hidden_dropped));
-  rows_ += line;
-  flush();
+  file_.append(line);
+  file_.flush();
 }
 
-void TimeSeriesWriter::finish(const Simulation& sim) { observe(sim); }
-
-void TimeSeriesWriter::flush() { write_file_atomically(path_, rows_); }
+void TimeSeriesWriter::finish(const Simulation& sim) {
+  observe(sim);
+  file_.finish();
+}
 
 }  // namespace sheetflow

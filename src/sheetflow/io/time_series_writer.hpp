@@ -1,9 +1,10 @@
-// timeseries.csv of a dry run: energies, contacts, largest overlap; the file is valid after every write.
+// timeseries.csv of a run: energies, contacts, largest overlap; one row per output, appended (GrowingFile).
 #pragma once
 
 #include <string>
 
 #include "sheetflow/engine/observer.hpp"
+#include "sheetflow/io/growing_file.hpp"
 
 namespace sheetflow {
 
@@ -15,9 +16,7 @@ class TimeSeriesWriter : public Observer {
   static const char* header();
 
  private:
-  void flush();
-
-  std::string path_, rows_;
+  GrowingFile file_;
   std::uint64_t last_step_ = ~std::uint64_t{0};
 };
 

@@ -54,6 +54,9 @@ TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n) {
   s.max_deg = a.max_deg;
   s.failure_displacement_m = a.failure_displacement * d_n;
   s.repose_step_deg = a.repose_step_deg;
+  s.rest_speed_m_per_s = a.rest_speed * d_n;
+  s.end_hold_at_rest = a.end_hold_at_rest;
+  s.min_hold_s = a.min_hold_s;
   return s;
 }
 

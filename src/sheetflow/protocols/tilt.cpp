@@ -15,31 +15,44 @@ void set_tilt(World& w, double g, double angle_deg) {
   w.gravity = {g * std::sin(a), 0.0, -g * std::cos(a)};
 }
 
-double hold_and_measure(Simulation& sim, double hold_s, double check_s) {
+HoldMeasure hold_and_measure(Simulation& sim, const TiltSettings& s) {
   const double dt = sim.options().dt;
-  const auto total = static_cast<std::uint64_t>(std::llround(hold_s / dt));
-  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(check_s / dt)));
+  const auto total = static_cast<std::uint64_t>(std::llround(s.hold_s / dt));
+  const auto every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.check_interval_s / dt)));
+  const auto min_steps = static_cast<std::uint64_t>(std::llround(s.min_hold_s / dt));
   const Bodies& b = sim.world().bodies;
-  std::vector<double> last_x(b.size());
-  for (std::size_t i = 0; i < b.size(); ++i) last_x[i] = b.position[i].x;
-  const double lx = sim.world().box.length_x();
+  std::vector<Vec3> last(b.size());
+  for (std::size_t i = 0; i < b.size(); ++i) last[i] = b.position[i];
+  const Box& box = sim.world().box;
   double sum = 0.0;
   std::size_t mobile = 0;
   for (std::size_t i = 0; i < b.size(); ++i) mobile += !b.frozen(i);
-  for (std::uint64_t done = 0; done < total;) {
+  HoldMeasure m;
+  int quiet_intervals = 0;
+  std::uint64_t done = 0;
+  while (done < total) {
     const std::uint64_t n = std::min(every, total - done);
     sim.run_steps(n);
     done += n;
     if (const auto bad = find_non_finite_state(sim.world())) throw std::runtime_error(*bad);
+    double max_step2 = 0.0;
     for (std::size_t i = 0; i < b.size(); ++i) {
       if (b.frozen(i)) continue;
-      double dx = b.position[i].x - last_x[i];
-      dx -= lx * std::nearbyint(dx / lx);
-      sum += dx;
-      last_x[i] = b.position[i].x;
+      const Vec3 d = box.minimum_image(b.position[i] - last[i]);
+      sum += d.x;
+      max_step2 = std::max(max_step2, dot(d, d));
+      last[i] = b.position[i];
+    }
+    if (s.rest_speed_m_per_s > 0.0) {
+      const double limit = s.rest_speed_m_per_s * static_cast<double>(n) * dt;
+      quiet_intervals = max_step2 < limit * limit ? quiet_intervals + 1 : 0;
+      if (quiet_intervals >= 2 && std::isnan(m.rest_at_s)) m.rest_at_s = static_cast<double>(done) * dt;
+      if (quiet_intervals >= 2 && s.end_hold_at_rest && done >= min_steps) break;
     }
   }
-  return mobile ? sum / static_cast<double>(mobile) : 0.0;
+  m.held_s = static_cast<double>(done) * dt;
+  m.mean_displacement_m = mobile ? sum / static_cast<double>(mobile) : 0.0;
+  return m;
 }
 
 bool TiltProtocol::hold_at(Simulation& sim, double angle, HoldRecord::Phase phase, TiltResult& r,
@@ -49,7 +62,10 @@ bool TiltProtocol::hold_at(Simulation& sim, double angle, HoldRecord::Phase phas
   HoldRecord h;
   h.phase = phase;
   h.angle_deg = angle;
-  h.mean_displacement_m = hold_and_measure(sim, s_.hold_s, s_.check_interval_s);
+  const HoldMeasure m = hold_and_measure(sim, s_);
+  h.mean_displacement_m = m.mean_displacement_m;
+  h.held_s = m.held_s;
+  h.rest_at_s = m.rest_at_s;
   h.moved = h.mean_displacement_m > s_.failure_displacement_m;
   r.holds.push_back(h);
   if (on_hold) on_hold(h);

@@ -19,6 +19,11 @@ struct TiltSettings {
   double failure_displacement_m = 0.0;  // mean down-slope displacement of mobile bodies in one hold
   double repose_step_deg = 0.1;   // 0: no repose measurement
   double check_interval_s = 0.01; // displacement bookkeeping interval (bodies move < L/2 in it)
+  // The bed is at rest when no mobile body's centre moved more than rest_speed_m_per_s * interval in each
+  // of two consecutive check intervals. 0: never tested.
+  double rest_speed_m_per_s = 0.0;
+  bool end_hold_at_rest = false;  // end a hold once the bed is at rest (and min_hold_s has passed)
+  double min_hold_s = 0.1;
 };
 
 struct HoldRecord {
@@ -27,6 +32,8 @@ struct HoldRecord {
   double angle_deg = 0.0;
   double mean_displacement_m = 0.0;  // down-slope (+x), over the hold
   bool moved = false;                // mean displacement above the failure threshold
+  double held_s = 0.0;               // simulated time of the hold (shorter than hold_s if it ended at rest)
+  double rest_at_s = std::numeric_limits<double>::quiet_NaN();  // first time in the hold the bed was at rest
 };
 
 struct TiltResult {
@@ -43,10 +50,17 @@ using HoldCallback = std::function<void(const HoldRecord&)>;
 // positive: the bed falls towards +x (down-slope).
 void set_tilt(World& world, double g_m_per_s2, double angle_deg);
 
-// Runs hold_s at the current gravity; returns the mean x displacement of mobile bodies (m), accumulated
-// from minimum-image increments every check interval so that periodic wrapping is not lost. Throws
-// std::runtime_error (naming the body) if the state turns non-finite.
-double hold_and_measure(Simulation& sim, double hold_s, double check_interval_s);
+struct HoldMeasure {
+  double mean_displacement_m = 0.0;
+  double held_s = 0.0;
+  double rest_at_s = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Runs hold_s at the current gravity (or less, see TiltSettings::end_hold_at_rest); measures the mean x
+// displacement of mobile bodies (m), accumulated from minimum-image increments every check interval so
+// that periodic wrapping is not lost. Throws std::runtime_error (naming the body) if the state turns
+// non-finite.
+HoldMeasure hold_and_measure(Simulation& sim, const TiltSettings& s);
 
 class TiltProtocol {
  public:

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -195,6 +196,7 @@ void restore_state(World& w, const CaseSpec& spec) {
 void check_initial_overlaps(const World& w) {
   double r_max = 0.0;
   for (const double r : w.balls.radius) r_max = std::max(r_max, r);
+  if (r_max == 0.0) return;  // no balls (the fluid alone)
   NeighbourList list;
   list.configure(w, 1e-6 * r_max, r_max);
   list.rebuild(w);
@@ -225,6 +227,22 @@ void check_initial_overlaps(const World& w) {
 
 }  // namespace
 
+FreeStream make_free_stream(const FreeStreamSpec& f) {
+  switch (f.kind) {
+    case FreeStreamKind::sine:
+      return FreeStream::sine(f.amplitude_m_per_s, f.period_s, f.phase_rad);
+    case FreeStreamKind::half_sine_pulse:
+      return FreeStream::half_sine_pulse(f.amplitude_m_per_s, 0.5 * f.period_s);
+    case FreeStreamKind::series:
+      return FreeStream::series(f.series_time_s, f.series_velocity_m_per_s);
+    case FreeStreamKind::steady:
+      return FreeStream::steady(f.pressure_gradient_m_per_s2);
+    case FreeStreamKind::none:
+      break;
+  }
+  return FreeStream::steady(0.0);  // still water
+}
+
 double bounding_radius(const CompositeShape& s) {
   if (s.is_sphere()) return s.r1();
   const double zcm = s.z_cm();
@@ -236,6 +254,11 @@ World build_world(const CaseSpec& spec) {
   w.box.lo = {0.0, 0.0, 0.0};
   w.box.hi = {spec.domain.length_x_m, spec.domain.length_y_m, spec.domain.height_m};
   w.gravity = spec.domain.gravity_m_per_s2;
+  if (spec.domain.bed_slope != 0.0) {
+    // tan β > 0: the bed falls towards +x (SPEC §5 sign).
+    const double beta = std::atan(spec.domain.bed_slope), g = norm(spec.domain.gravity_m_per_s2);
+    w.gravity = {g * std::sin(beta), 0.0, -g * std::cos(beta)};
+  }
   for (const WallSpec& s : spec.walls) w.walls.push_back({s.point_m, s.normal});
   if (!spec.initial_state_file.empty()) {
     restore_state(w, spec);
@@ -264,6 +287,17 @@ World build_world(const CaseSpec& spec) {
 
 EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
   EngineSetup s;
+  bool any_mobile = false;
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) any_mobile = any_mobile || !w.bodies.frozen(i);
+  if (!any_mobile && spec.fluid) {
+    // Fluid alone (or over a fixed bed): no contact sets the step; the diffusion is implicit.
+    s.time_step.dt = spec.time.dt_s.value_or(kFluidOnlyDefaultDt_s);
+    s.time_step.contact_duration = std::numeric_limits<double>::quiet_NaN();
+    s.options.dt = s.time_step.dt;
+    s.options.skin = 0.0;
+    s.options.contact = spec.contact;
+    return s;
+  }
   s.lightest_pair_mass_kg = lightest_pair_reduced_mass(w.bodies);
   const auto& c = spec.material.contact;
   const double tc = contact_duration(c.normal_stiffness, c.restitution, s.lightest_pair_mass_kg);
@@ -279,8 +313,10 @@ EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
 std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out) {
   const EngineSetup s = engine_setup(spec, world);
   if (setup_out) *setup_out = s;
+  std::optional<FluidCoupling> fluid;
+  if (spec.fluid) fluid.emplace(FluidColumn(spec.fluid->column), make_free_stream(spec.fluid->free_stream), spec.fluid->coupling);
   return std::make_unique<Simulation>(std::move(world), ContactLaw{LinearSpringDashpot(spec.material.contact)},
-                                      s.options);
+                                      s.options, std::move(fluid));
 }
 
 }  // namespace sheetflow

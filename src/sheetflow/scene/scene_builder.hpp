@@ -21,7 +21,14 @@ struct EngineSetup {
   double lightest_pair_mass_kg = 0.0;
 };
 
-// Time step from the lightest body pair's contact duration (SPEC §3), skin from the smallest ball.
+// Time step of a case with no mobile body (the fluid alone) unless [time] dt_s is given, s.
+inline constexpr double kFluidOnlyDefaultDt_s = 1e-4;
+
+// The forcing of a [fluid.free_stream] table; kind = "none" is still water (G = 0).
+FreeStream make_free_stream(const FreeStreamSpec& f);
+
+// Time step from the lightest body pair's contact duration (SPEC §3), skin from the smallest ball; a case
+// with a fluid and no mobile body uses [time] dt_s or kFluidOnlyDefaultDt_s.
 EngineSetup engine_setup(const CaseSpec& spec, const World& world);
 std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out = nullptr);
 

@@ -1,0 +1,29 @@
+// Drag on a grain from the fluid (paper eqs. 2.10-2.11, SPEC §5): the equivalent sphere's empirical drag law
+// with the concentration correction c*.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace sheetflow {
+
+// c* = (1 − c − c²/3)^(−5/2) (eq. 2.11, as printed); c the slab's solid concentration. Finite for c below
+// the root c = (√21 − 3)/2 ≈ 0.791 of 1 − c − c²/3; the coupling caps c below it.
+inline double concentration_correction(double c) { return std::pow(1.0 - c - c * c / 3.0, -2.5); }
+
+// C_D* = c*(24/Re + 4/√Re + 0.4) (eq. 2.10).
+inline double drag_coefficient(double reynolds, double c) {
+  return concentration_correction(c) * (24.0 / reynolds + 4.0 / std::sqrt(reynolds) + 0.4);
+}
+
+// β (kg/s) in F_drag = β (u − u_s), from ½ ρ C_D* A |w| w with A = π d_n²/4, Re = |w| d_n / ν. Written as
+// ½ ρ A c* (24 ν/d_n + 4 √(ν |w| / d_n) + 0.4 |w|) so that it stays finite as the slip speed |w| → 0.
+inline double drag_factor(double slip_speed_m_per_s, double d_n_m, double c, double rho_kg_per_m3,
+                          double nu_m2_per_s) {
+  const double area = 0.25 * std::numbers::pi * d_n_m * d_n_m;
+  const double per_speed = 24.0 * nu_m2_per_s / d_n_m + 4.0 * std::sqrt(nu_m2_per_s * slip_speed_m_per_s / d_n_m) +
+                           0.4 * slip_speed_m_per_s;
+  return 0.5 * rho_kg_per_m3 * area * concentration_correction(c) * per_speed;
+}
+
+}  // namespace sheetflow

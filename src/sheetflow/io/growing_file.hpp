@@ -1,0 +1,30 @@
+// A file written row by row during a run (time series, profiles) that appears under its name only when whole:
+// rows go to `<path>.partial`, and finish() flushes it to disk and renames it to `<path>`. A crash or kill
+// leaves the `.partial` (every row but perhaps the last, torn) and never a half-written `<path>`.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+namespace sheetflow {
+
+class GrowingFile {
+ public:
+  // Creates `<path>.partial` with `header` (a line without its newline). Throws std::runtime_error naming it.
+  GrowingFile(std::string path, const std::string& header);
+  ~GrowingFile();  // an unfinished file stays `.partial`
+  GrowingFile(const GrowingFile&) = delete;
+  GrowingFile& operator=(const GrowingFile&) = delete;
+
+  void append(const std::string& text);  // buffered; pushed to the OS at every flush()
+  void flush();
+  void finish();  // fsync, close and rename to the final path; later calls do nothing
+  const std::string& path() const { return path_; }
+  bool finished() const { return file_ == nullptr; }
+
+ private:
+  std::string path_, partial_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace sheetflow

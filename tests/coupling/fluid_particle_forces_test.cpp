@@ -1,0 +1,269 @@
+// The grain-fluid coupling (SPEC §5, paper eq. 2.9) against closed forms and an independent integration:
+// terminal and hindered settling, added mass, and Newton's third law as conservation of momentum.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "../testing/scene.hpp"
+#include "sheetflow/coupling/drag_law.hpp"
+#include "sheetflow/coupling/fluid_particle_forces.hpp"
+#include "sheetflow/engine/simulation.hpp"
+#include "sheetflow/world/world_builder.hpp"
+
+namespace sheetflow {
+namespace {
+
+constexpr double kRho = 1000.0, kNu = 1.0e-6, kQuartz = 2650.0, kG = 9.81;
+
+LinearSpringDashpotParams quartz_contacts() {
+  LinearSpringDashpotParams p;
+  p.normal_stiffness = 8000.0;
+  p.tangential_stiffness = 8000.0 * 2.0 / 7.0;
+  p.restitution = 0.8;
+  p.friction = 0.5;
+  return p;
+}
+
+FluidColumnSettings water_column(std::size_t slabs, double dz, bool mixing_length) {
+  FluidColumnSettings s;
+  s.slabs = slabs;
+  s.slab_thickness_m = dz;
+  s.mixing_length = mixing_length;
+  return s;
+}
+
+Simulation coupled(World w, double dt, const FluidColumnSettings& column, FreeStream stream,
+                   const CouplingSettings& settings = {}) {
+  EngineOptions o;
+  o.dt = dt;
+  o.skin = 1e-4;
+  return Simulation(std::move(w), ContactLaw{LinearSpringDashpot(quartz_contacts())}, o,
+                    FluidCoupling(FluidColumn(column), std::move(stream), settings));
+}
+
+// Settling speed w solving (ρ_s − ρ) V g = ½ ρ C_D*(Re, c) A w² (eqs. 2.9-2.11), by bisection on the speed:
+// independent of the engine's drag_factor.
+double settling_speed(double d, double rho_s, double c) {
+  const double v = std::numbers::pi * d * d * d / 6.0, a = std::numbers::pi * d * d / 4.0;
+  const double weight = (rho_s - kRho) * v * kG;
+  const auto drag = [&](double w) {
+    const double re = w * d / kNu;
+    const double cstar = std::pow(1.0 - c - c * c / 3.0, -2.5);
+    return 0.5 * kRho * cstar * (24.0 / re + 4.0 / std::sqrt(re) + 0.4) * a * w * w;
+  };
+  double lo = 1e-9, hi = 10.0;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (drag(mid) < weight ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// One grain released from rest high in still water; returns its vertical speed after `t_s`.
+double fall_speed_after(const CompositeShape& shape, double t_s, double* slab_concentration = nullptr) {
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.5}, {0, 0, -kG});
+  BodyInit init;
+  init.position = {0.005, 0.005, 0.45};
+  add_body(w, shape, kQuartz, init);
+  // 0.4 m of 1 mm slabs; the grain starts above them and falls through: the top slab serves it until then.
+  Simulation sim = coupled(std::move(w), 1e-5, water_column(400, 1e-3, false), FreeStream::steady(0.0));
+  sim.run_steps(static_cast<std::uint64_t>(std::llround(t_s / 1e-5)));
+  if (slab_concentration) *slab_concentration = shape.volume() / (0.01 * 0.01 * 1e-3);
+  return -sim.world().bodies.velocity[0].z;
+}
+
+TEST(Settling, ASphereInStillWaterReachesTheTerminalVelocityOfTheDragLaw) {
+  const double d = 1.1e-3;
+  double c = 0.0;
+  const double w = fall_speed_after(CompositeShape::sphere(0.5 * d), 0.5, &c);
+  const double expected = settling_speed(d, kQuartz, c);
+  EXPECT_NEAR(w / expected, 1.0, 0.01) << "measured " << w << " m/s, drag law " << expected << " m/s";
+  EXPECT_GT(expected, 0.1);  // ~0.15 m/s for a 1.1 mm quartz sphere: the test is not of a vanishing speed
+}
+
+TEST(Settling, TheBeachSandGrainSettlesAsItsVolumeEquivalentSphere) {
+  const CompositeShape grain = testing::beach_sand(0.6e-3);
+  const double d = grain.equivalent_diameter();
+  double c = 0.0;
+  const double w = fall_speed_after(grain, 0.5, &c);
+  EXPECT_NEAR(w / settling_speed(d, kQuartz, c), 1.0, 0.01) << "measured " << w << " m/s";
+}
+
+TEST(Settling, AUniformSuspensionSettlesAtTheHinderedVelocityOfTheConcentrationCorrection) {
+  // Layers of spheres, one per 1.32 mm slab, spaced so that c = 0.3 in every slab the suspension fills; all
+  // fall together, so each slab keeps one layer (CM rule) while they settle.
+  const double d = 1.1e-3, c = 0.3;
+  const double v = std::numbers::pi * d * d * d / 6.0;
+  const double s = std::cbrt(v / c);  // lattice spacing = slab thickness
+  const int n = 4, layers = 12;
+  World w = testing::empty_world({0, 0, 0}, {n * s, n * s, 200 * s}, {0, 0, -kG});
+  for (int k = 0; k < layers; ++k)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        BodyInit init;
+        init.position = {(i + 0.5) * s, (j + 0.5) * s, (150.5 + k) * s};
+        add_body(w, CompositeShape::sphere(0.5 * d), kQuartz, init);
+      }
+  Simulation sim = coupled(std::move(w), 1e-5, water_column(200, s, false), FreeStream::steady(0.0));
+  sim.run_steps(20000);  // 0.2 s: many relaxation times of the hindered grains
+  const auto& b = sim.world().bodies;
+  // The middle layers (full slabs above and below) settle at the hindered speed.
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const int layer = static_cast<int>(i) / (n * n);
+    if (layer < 2 || layer >= layers - 2) continue;
+    sum += -b.velocity[i].z;
+    ++count;
+  }
+  const double measured = sum / count;
+  const double clear = settling_speed(d, kQuartz, 0.0), hindered = settling_speed(d, kQuartz, c);
+  EXPECT_NEAR(measured / hindered, 1.0, 0.01) << "measured " << measured << " m/s, hindered " << hindered
+                                              << " m/s, clear water " << clear << " m/s";
+  EXPECT_LT(hindered, 0.8 * clear);  // the correction matters at this concentration
+}
+
+// u_s(t) of one grain in a uniformly accelerating fluid u = G t (no gravity), by RK4 on
+// (ρ_s + c_m ρ) V du_s/dt = (1 + c_m) ρ V G + β(|u − u_s|)(u − u_s): independent of the engine.
+double accelerated_grain_speed(double d, double rho_s, double c, double g_fs, double t_end) {
+  const double v = std::numbers::pi * d * d * d / 6.0, m = (rho_s + 0.5 * kRho) * v;
+  const auto f = [&](double t, double us) {
+    const double slip = g_fs * t - us;
+    return ((1.5) * kRho * v * g_fs + drag_factor(std::abs(slip), d, c, kRho, kNu) * slip) / m;
+  };
+  const int n = 20000;
+  const double h = t_end / n;
+  double us = 0.0, t = 0.0;
+  for (int k = 0; k < n; ++k, t += h) {
+    const double k1 = f(t, us), k2 = f(t + h / 2, us + h * k1 / 2), k3 = f(t + h / 2, us + h * k2 / 2),
+                 k4 = f(t + h, us + h * k3);
+    us += h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
+  }
+  return us;
+}
+
+// A grain in the middle of a grain-free column driven by a steady pressure gradient G from rest.
+Simulation pushed_grain(double rho_s, double g_fs) {
+  World w = testing::empty_world({0, 0, 0}, {0.02, 0.02, 0.1}, {0, 0, 0});
+  BodyInit init;
+  init.position = {0.01, 0.01, 0.0505};
+  add_body(w, CompositeShape::sphere(0.55e-3), rho_s, init);
+  return coupled(std::move(w), 1e-5, water_column(100, 1e-3, false), FreeStream::steady(g_fs));
+}
+
+TEST(AddedMass, ANeutrallyBuoyantGrainMovesExactlyWithTheAcceleratingFluid) {
+  // ρ_s = ρ: (ρ + c_m ρ) V a = (1 + c_m) ρ V G, so a = G and the grain never slips, whatever the drag.
+  Simulation sim = pushed_grain(kRho, 0.5);
+  sim.run_steps(10000);
+  const double t = sim.world().time;
+  EXPECT_NEAR(sim.world().bodies.velocity[0].x / (0.5 * t), 1.0, 1e-3);
+}
+
+TEST(AddedMass, AQuartzGrainLagsTheFluidAsTheEffectiveMassPredicts) {
+  const double g_fs = 0.5;
+  Simulation sim = pushed_grain(kQuartz, g_fs);
+  // Early on the slip is small and drag negligible: u_s = (1 + c_m) ρ G t / (ρ_s + c_m ρ).
+  sim.run_steps(200);
+  const double t = sim.world().time;
+  const double early = 1.5 * kRho * g_fs * t / (kQuartz + 0.5 * kRho);
+  EXPECT_NEAR(sim.world().bodies.velocity[0].x / early, 1.0, 0.01);
+  // Without added mass the grain would follow ρ G t / ρ_s instead: 0.377 G t against 0.476 G t.
+  EXPECT_GT(sim.world().bodies.velocity[0].x, 1.2 * kRho * g_fs * t / kQuartz);
+  // Later drag matters: compare with an independent integration of the grain's equation of motion.
+  sim.run_steps(19800);
+  const double d = 1.1e-3, c = std::numbers::pi * d * d * d / 6.0 / (0.02 * 0.02 * 1e-3);
+  const double expected = accelerated_grain_speed(d, kQuartz, c, g_fs, sim.world().time);
+  EXPECT_NEAR(sim.world().bodies.velocity[0].x / expected, 1.0, 2e-3) << expected;
+}
+
+TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientAndTheWall) {
+  // Grains settling through an oscillating turbulent boundary layer, crossing slabs, no contacts.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01;
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.05}, {0, 0, -kG});
+  for (int i = 0; i < 30; ++i) {
+    BodyInit init;
+    init.position = {0.01 * u01(rng), 0.01 * u01(rng), 0.004 + 0.03 * (i + 0.5) / 30.0};
+    init.velocity = {0.3 * (u01(rng) - 0.5), 0.0, 0.0};
+    init.orientation = testing::random_orientation(rng);
+    add_body(w, testing::beach_sand(0.6e-3), kQuartz, init);
+  }
+  const double dt = 2e-5;
+  Simulation sim = coupled(std::move(w), dt, water_column(40, 1e-3, true), FreeStream::sine(1.18, 0.5));
+  const double area = 1e-4, dz = 1e-3;
+  // Velocity Verlet: the grains' momentum at the half step after the forces of step n (v^n + ½ a^n dt) has
+  // taken the kick of exactly the forces whose reaction the fluid took at step n.
+  const auto half_step_momentum = [&]() {
+    const Bodies& b = sim.world().bodies;
+    double p = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      p += b.mass[i] * (b.velocity[i].x + 0.5 * dt * b.force[i].x * b.inv_mass[i]);
+    return p;
+  };
+  std::vector<double> u_before(40);
+  double particle_start = half_step_momentum(), fluid_gain = 0.0, impulse = 0.0, volume = 0.0;
+  for (std::size_t i = 0; i < sim.world().bodies.size(); ++i) volume += sim.world().bodies.volume[i];
+  for (int step = 0; step < 20000; ++step) {
+    const auto u = sim.fluid()->column().velocity();
+    std::copy(u.begin(), u.end(), u_before.begin());
+    sim.step();
+    const FluidColumn& col = sim.fluid()->column();
+    double fluid_volume = 0.0;
+    for (std::size_t k = 0; k < 40; ++k) {
+      const double eps = 1.0 - col.concentration()[k];
+      fluid_gain += kRho * eps * dz * area * (col.velocity()[k] - u_before[k]);
+      fluid_volume += eps * dz * area;
+    }
+    const double g_fs = FreeStream::sine(1.18, 0.5).mean_acceleration_m_per_s2(sim.world().time - dt, sim.world().time);
+    impulse += dt * (kRho * g_fs * (fluid_volume + volume) - col.wall_stress_Pa() * area);
+  }
+  const double particle_gain = half_step_momentum() - particle_start;
+  const double total = fluid_gain + particle_gain;
+  ASSERT_GT(std::abs(particle_gain), 1e-8);  // the grains did exchange momentum
+  EXPECT_NEAR(total, impulse, 1e-12 * (std::abs(fluid_gain) + std::abs(particle_gain) + std::abs(impulse)))
+      << "fluid " << fluid_gain << ", grains " << particle_gain << ", impulse " << impulse;
+}
+
+TEST(Coupling, AGrainAboveTheColumnAndEmptySlabsStayFinite) {
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.1}, {0, 0, -kG});
+  BodyInit init;
+  init.position = {0.005, 0.005, 0.09};  // above the 40 mm column
+  init.velocity = {1.0, 0.0, 0.0};
+  add_body(w, CompositeShape::sphere(0.55e-3), kQuartz, init);
+  Simulation sim = coupled(std::move(w), 1e-5, water_column(40, 1e-3, true), FreeStream::sine(1.18, 4.64));
+  sim.run_steps(5000);
+  for (const double u : sim.fluid()->column().velocity()) EXPECT_TRUE(std::isfinite(u));
+  EXPECT_TRUE(std::isfinite(sim.world().bodies.velocity[0].x));
+  EXPECT_LT(std::abs(sim.world().bodies.velocity[0].x - sim.fluid()->column().velocity()[39]), 1.0);
+}
+
+TEST(Coupling, AnOverfilledSlabIsCappedBelowTheDivergenceOfTheCorrection) {
+  // 20 grains with their centres in one 1 mm slab of 4 x 4 mm: c = 0.87 by the CM rule.
+  World w = testing::empty_world({0, 0, 0}, {0.004, 0.004, 0.05}, {0, 0, 0});
+  for (int i = 0; i < 20; ++i) {
+    BodyInit init;
+    init.position = {2e-4 * i, 0.001 * (i % 4), 0.0105 + 1e-5 * i};
+    add_body(w, CompositeShape::sphere(0.55e-3), kQuartz, init);
+  }
+  Simulation sim = coupled(std::move(w), 1e-6, water_column(40, 1e-3, true), FreeStream::sine(1.18, 4.64));
+  EXPECT_GT(sim.fluid()->raw_concentration()[10], 0.85);
+  EXPECT_DOUBLE_EQ(sim.fluid()->column().concentration()[10], CouplingSettings{}.concentration_cap);
+}
+
+TEST(DragLaw, TheCorrectionIsOneInClearWaterAndGrowsWithConcentration) {
+  EXPECT_DOUBLE_EQ(concentration_correction(0.0), 1.0);
+  EXPECT_NEAR(concentration_correction(0.3), std::pow(0.67, -2.5), 1e-12);
+  EXPECT_GT(concentration_correction(0.6), concentration_correction(0.5));
+  // At Re = 1: C_D = 24 + 4 + 0.4.
+  EXPECT_NEAR(drag_coefficient(1.0, 0.0), 28.4, 1e-12);
+  // β |w| w equals ½ ρ C_D A w² at any slip speed.
+  const double d = 1e-3, w = 0.07, re = w * d / kNu;
+  EXPECT_NEAR(drag_factor(w, d, 0.2, kRho, kNu) * w,
+              0.5 * kRho * drag_coefficient(re, 0.2) * std::numbers::pi * d * d / 4.0 * w * w, 1e-15);
+}
+
+}  // namespace
+}  // namespace sheetflow
