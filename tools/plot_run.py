@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""Standard figures of a dry run folder: energies, contacts and overlap against time; side view of the bed.
+"""Standard figures of a run folder: energies, contacts and overlap against time; side view of the bed; and,
+for a run with a fluid, fluid.png (tools/plot_fluid.py).
 
-Reads only the run's documented files (timeseries.csv, final_state.csv) and writes timeseries.png and bed.png
-into the same folder. Usage: python3 tools/plot_run.py RUN_DIR
+Reads only the run's documented files (timeseries.csv, final_state.csv, fluid_*.csv) and writes timeseries.png,
+bed.png and fluid.png into the same folder. Usage: python3 tools/plot_run.py RUN_DIR
 """
 import os
 import sys
@@ -102,8 +103,16 @@ def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     run = sys.argv[1]
-    for out in (plot_timeseries(run, read_csv(os.path.join(run, "timeseries.csv"))),
-                plot_bed(run, read_csv(os.path.join(run, "final_state.csv")))):
+    outs = [plot_timeseries(run, read_csv(os.path.join(run, "timeseries.csv")))]
+    state = read_csv(os.path.join(run, "final_state.csv"))
+    if state.size and "x_m" in (state.dtype.names or ()):
+        outs.append(plot_bed(run, state))
+    if os.path.exists(os.path.join(run, "fluid_series.csv")):
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from plot_fluid import plot_fluid
+
+        outs.append(plot_fluid(run))
+    for out in outs:
         print("plot:", out)
 
 

@@ -10,6 +10,7 @@
 #include "../testing/scene.hpp"
 #include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/coupling/fluid_particle_forces.hpp"
+#include "sheetflow/coupling/slab_concentration.hpp"
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
@@ -251,6 +252,25 @@ TEST(Coupling, AnOverfilledSlabIsCappedBelowTheDivergenceOfTheCorrection) {
   Simulation sim = coupled(std::move(w), 1e-6, water_column(40, 1e-3, true), FreeStream::sine(1.18, 4.64));
   EXPECT_GT(sim.fluid()->raw_concentration()[10], 0.85);
   EXPECT_DOUBLE_EQ(sim.fluid()->column().concentration()[10], CouplingSettings{}.concentration_cap);
+}
+
+TEST(Coupling, APackedLayerUnderTheKingWaveStaysBounded) {
+  // One layer of touching spheres whose centres share a 0.55 mm slab: c = 1.05 by the CM rule, capped at
+  // 0.74, where an explicit added-mass exchange amplifies the slab's acceleration by c_m c/ε = 1.4 a step.
+  const double d = 1.1e-3;
+  World w = testing::empty_world({0, 0, 0}, {8 * d, 8 * d, 0.03}, {0, 0, 0});
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      BodyInit init;
+      init.position = {(i + 0.5) * d, (j + 0.5) * d, 0.0055 * 0.5 + 0.0011};
+      add_body(w, CompositeShape::sphere(0.5 * d), kQuartz, init);
+    }
+  Simulation sim = coupled(std::move(w), 1e-5, water_column(50, 0.55e-3, true), FreeStream::sine(1.18, 4.64));
+  const std::size_t slab = slab_of(sim.world().bodies.position[0].z, 0.55e-3, 50);
+  ASSERT_GT(sim.fluid()->raw_concentration()[slab], 1.0);
+  sim.run_steps(50000);  // 0.5 s
+  for (const double u : sim.fluid()->column().velocity()) EXPECT_LT(std::abs(u), 1.5);
+  for (const Vec3& v : sim.world().bodies.velocity) EXPECT_LT(norm(v), 1.5);
 }
 
 TEST(DragLaw, TheCorrectionIsOneInClearWaterAndGrowsWithConcentration) {

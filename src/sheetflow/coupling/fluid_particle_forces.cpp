@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "sheetflow/coupling/drag_law.hpp"
@@ -19,6 +20,8 @@ FluidCoupling::FluidCoupling(FluidColumn column, FreeStream free_stream, const C
   const std::size_t n = column_.slabs();
   raw_c_.assign(n, 0.0);
   source_.assign(n, 0.0);
+  inertia_.assign(n, 0.0);
+  drag_.assign(n, 0.0);
   dudt_.assign(n, 0.0);
   previous_u_.assign(n, 0.0);
 }
@@ -33,9 +36,9 @@ void FluidCoupling::attach(World& w) {
   }
 }
 
-void FluidCoupling::add_forces(World& w, double t, double dt) {
+void FluidCoupling::exchange(World& w, double t, double dt) {
   Bodies& b = w.bodies;
-  if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::add_forces before attach");
+  if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::exchange before attach");
   const std::size_t n = column_.slabs();
   const double dz = column_.dz();
   slab_concentration(w, dz, s_.rule, raw_c_);
@@ -46,35 +49,62 @@ void FluidCoupling::add_forces(World& w, double t, double dt) {
   const double nu = column_.settings().kinematic_viscosity_m2_per_s;
   const double cm = s_.added_mass_coefficient;
   pressure_gradient_ = dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
-  const double g_fs = pressure_gradient_;
   const double inv_area = 1.0 / w.box.plan_area();
-  const auto u = column_.velocity();
   std::fill(source_.begin(), source_.end(), 0.0);
-  fixed_force_x_ = 0.0;
+  std::fill(inertia_.begin(), inertia_.end(), 0.0);
+  std::fill(drag_.begin(), drag_.end(), 0.0);
+  beta_.resize(b.size());
+  slab_.resize(b.size());
+
+  // Pass 1: buoyancy and pressure gradient on the grains; drag factors from the slip at the start of the
+  // step; and each slab's implicit terms. For a grain of effective mass M = m + α (α = ρ V c_m, φ = m/M)
+  // feeling the other x forces F, the fluid receives −φ [β (u' − u_s) + α ∂u/∂t'] + (α/M) F once the grain's
+  // own added-mass acceleration is eliminated (eq. 2.9 solved for du_s/dt).
+  auto u = column_.velocity();
   for (std::size_t i = 0; i < b.size(); ++i) {
     const std::size_t k = slab_of(b.position[i].z, dz, n);
     const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-    const Vec3 drag = slip * drag_factor(norm(slip), d_n_[i], c[k], rho, nu);
-    const double v = b.volume[i];
+    const double beta = drag_factor(norm(slip), d_n_[i], c[k], rho, nu);
+    const double alpha = rho * b.volume[i] * cm;
+    slab_[i] = k;
+    beta_[i] = beta;
     if (b.frozen(i)) {
-      // An obstacle: it takes the fluid's drag and the added mass of the fluid accelerating past it.
-      const double f = drag.x + rho * v * cm * dudt_[k];
-      fixed_force_x_ += f;
-      source_[k] -= f * inv_area;
+      inertia_[k] += alpha * inv_area;
+      drag_[k] += beta * inv_area;
       continue;
     }
-    b.force[i] += drag - w.gravity * (rho * v) + Vec3{rho * v * (g_fs + cm * dudt_[k]), 0.0, 0.0};
-    // The body's acceleration with every force in; the added-mass force it felt is ρ V c_m (∂u/∂t − a_x).
-    const double a_x = b.force[i].x * b.inv_mass[i];
-    source_[k] -= (drag.x + rho * v * cm * (dudt_[k] - a_x)) * inv_area;
+    b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
+    const double phi = b.mass[i] * b.inv_mass[i];
+    inertia_[k] += phi * alpha * inv_area;
+    drag_[k] += phi * beta * inv_area;
+    source_[k] += (phi * beta * b.velocity[i].x + alpha * b.inv_mass[i] * b.force[i].x) * inv_area;
   }
-}
 
-void FluidCoupling::advance(double dt, double t) {
-  const auto u = column_.velocity();
-  std::copy(u.begin(), u.end(), previous_u_.begin());
-  column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t));
-  for (std::size_t k = 0; k < u.size(); ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
+  if (dt > 0.0) {
+    std::copy(u.begin(), u.end(), previous_u_.begin());
+    column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
+    for (std::size_t k = 0; k < n; ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
+  }
+
+  // Pass 2: drag at the new fluid velocity and the added mass of its acceleration.
+  fixed_force_x_ = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const std::size_t k = slab_[i];
+    const double alpha = rho * b.volume[i] * cm;
+    const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
+    if (b.frozen(i)) {
+      fixed_force_x_ += beta_[i] * slip.x + alpha * dudt_[k];
+      continue;
+    }
+    b.force[i] += slip * beta_[i] + Vec3{alpha * dudt_[k], 0.0, 0.0};
+    if (!std::isfinite(b.force[i].x)) {
+      std::ostringstream m;
+      m << "body " << i << " at z = " << b.position[i].z << " m: non-finite fluid force on the grain (slab " << k
+        << ", u = " << u[k] << " m/s, du/dt = " << dudt_[k]
+        << " m/s^2); lower the time step (time.steps_per_contact) or check the grain and fluid settings";
+      throw std::runtime_error(m.str());
+    }
+  }
 }
 
 }  // namespace sheetflow

@@ -27,34 +27,34 @@ class FluidCoupling {
   // added-mass term moved to the left (SPEC §5). Idempotent (computed from the body mass and volume).
   void attach(World& w);
 
-  // Forces for time t_s on every body, after contacts and gravity are in (the added-mass reaction needs
-  // each body's acceleration): buoyancy −ρ V g (g the world gravity, tilted for a bed slope), pressure
-  // gradient ρ V G x̂, added mass ρ V c_m ∂u_k/∂t x̂ (∂u_k/∂t of the last fluid step), drag β (u − u_s)
-  // with u = u_k x̂ of the body's CM slab. Fixed bodies take no force but drag the fluid as obstacles.
-  // Records the slab sources S_k = −(1/A) Σ (drag_x + ρ V c_m (∂u_k/∂t − a_x)) for advance().
-  // G is the mean of dU∞/dt over the step (t_s − dt_s, t_s] (the instantaneous value when dt_s = 0, a force
-  // evaluation without a step), so that the frictionless fluid follows U∞ exactly.
-  void add_forces(World& w, double t_s, double dt_s);
-
-  // Advances the fluid by dt to time t_s with the sources and G of the last add_forces.
-  void advance(double dt_s, double t_s);
+  // One exchange of momentum for time t_s, after contacts and gravity are in (SPEC §5, eq. 2.9): buoyancy
+  // −ρ V g (g the world gravity, tilted for a bed slope), pressure gradient ρ V G x̂, drag β (u − u_s) and
+  // added mass ρ V c_m ∂u_k/∂t x̂ from the body's CM slab k. With dt_s > 0 the fluid advances by dt_s in the
+  // same call, implicitly in the grains' drag and added-mass reaction (so that a packed slab cannot make it
+  // unstable), and the grains then feel the new u_k and ∂u_k/∂t: what they gain the fluid loses, exactly.
+  // G is the mean of dU∞/dt over (t_s − dt_s, t_s], so that a frictionless fluid follows U∞ exactly. With
+  // dt_s = 0 (forces re-evaluated without a step) the fluid stays as it is. Fixed bodies take no force but
+  // drag the fluid as obstacles.
+  void exchange(World& w, double t_s, double dt_s);
 
   const FluidColumn& column() const { return column_; }
   const FreeStream& free_stream() const { return free_stream_; }
   const CouplingSettings& settings() const { return s_; }
-  // Uncapped slab concentrations of the last add_forces.
+  // Uncapped slab concentrations of the last exchange.
   const std::vector<double>& raw_concentration() const { return raw_c_; }
-  // x force of the fluid on the fixed bodies in the last add_forces (N): momentum leaving through the bed.
+  // x force of the fluid on the fixed bodies in the last exchange (N): momentum leaving through the bed.
   double force_on_fixed_bodies_N() const { return fixed_force_x_; }
 
  private:
   FluidColumn column_;
   FreeStream free_stream_;
   CouplingSettings s_;
-  std::vector<double> raw_c_, source_, dudt_, previous_u_;
-  std::vector<double> d_n_;  // volume-equivalent diameter of each body, m
+  std::vector<double> raw_c_, source_, inertia_, drag_, dudt_, previous_u_;
+  std::vector<double> d_n_;    // volume-equivalent diameter of each body, m
+  std::vector<double> beta_;   // drag factor β of each body in this exchange, kg/s
+  std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
   double fixed_force_x_ = 0.0;
-  double pressure_gradient_ = 0.0;  // G of the last add_forces, m/s^2
+  double pressure_gradient_ = 0.0;  // G of the last exchange, m/s^2
 };
 
 }  // namespace sheetflow

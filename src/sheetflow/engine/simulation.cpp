@@ -35,8 +35,8 @@ void Simulation::compute_forces(double step_dt, double t) {
         return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt);
       },
       law_);
-  // Last: the added-mass reaction on the fluid needs each body's total force.
-  if (fluid_) fluid_->add_forces(world_, t, step_dt);
+  // Last: the fluid's reaction needs each body's other forces; the fluid advances here in a step.
+  if (fluid_) fluid_->exchange(world_, t, step_dt);
 }
 
 void Simulation::refresh_forces() {
@@ -52,7 +52,6 @@ void Simulation::step() {
   drift(world_, dt);
   if (has_balls()) list_.update(world_);
   compute_forces(dt, world_.time + dt);
-  if (fluid_) fluid_->advance(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt);
   auto& b = world_.bodies;
   for (std::size_t i = 0; i < b.size(); ++i) b.angular_velocity[i] = b.angular_velocity_of(i);

@@ -82,7 +82,17 @@ void FluidColumn::eddy_viscosity_into(std::span<double> nu_t) const {
 }
 
 void FluidColumn::advance(double dt, double g, std::span<const double> source, double u_top) {
+  advance(dt, g, source, u_top, {}, {});
+}
+
+void FluidColumn::advance(double dt, double g, std::span<const double> source, double u_top,
+                          std::span<const double> inertia, std::span<const double> drag) {
   const std::size_t n = slabs();
+  for (const auto* extra : {&inertia, &drag}) {
+    if (!extra->empty() && extra->size() != n)
+      throw std::invalid_argument("fluid column: " + std::to_string(extra->size()) + " grain terms for " +
+                                  std::to_string(n) + " slabs; give one per slab or none");
+  }
   require_positive(dt, "time step dt", "the fluid step in seconds");
   require_finite(g, "pressure gradient G");
   if (!source.empty() && source.size() != n) {
@@ -116,10 +126,11 @@ void FluidColumn::advance(double dt, double g, std::span<const double> source, d
   // u_{−1}' = 0 (no slip), u_N' = u_top on a free-stream top (D_N = 0 on a stress-free one).
   for (std::size_t k = 0; k < n; ++k) {
     const double m = rho * (1.0 - c_[k]) * dz();
+    const double a = inertia.empty() ? 0.0 : inertia[k], b = drag.empty() ? 0.0 : drag[k];
     sub_[k] = -dt * d[k];
     super_[k] = -dt * d[k + 1];
-    diag_[k] = m + dt * (d[k] + d[k + 1]);
-    rhs_[k] = m * u_[k] + dt * (m * g + (source.empty() ? 0.0 : source[k]));
+    diag_[k] = m + a + dt * (d[k] + d[k + 1] + b);
+    rhs_[k] = (m + a) * u_[k] + dt * (m * g + (source.empty() ? 0.0 : source[k]));
   }
   if (s_.top == FluidTop::free_stream) rhs_[n - 1] += dt * d[n] * u_top;
   solve_tridiagonal(sub_, diag_, super_, rhs_, u_, work_);

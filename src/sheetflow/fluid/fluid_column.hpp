@@ -48,6 +48,13 @@ class FluidColumn {
   void advance(double dt, double pressure_gradient_m_per_s2, std::span<const double> source_N_per_m2,
                double u_top_m_per_s = 0.0);
 
+  // The grains' share of the slab balance that the coupling treats implicitly (per unit plan area, one per
+  // slab): an added inertia a_k (kg/m²) on ∂u_k/∂t and a drag b_k u_k' (kg/(m² s)) at the new velocity, so
+  // (ρ ε_k Δz + a_k)(u_k' − u_k)/dt = ε_k Δz ρ G + τ'_{k+½} − τ'_{k−½} + S_k − b_k u_k'.
+  void advance(double dt, double pressure_gradient_m_per_s2, std::span<const double> source_N_per_m2,
+               double u_top_m_per_s, std::span<const double> added_inertia_kg_per_m2,
+               std::span<const double> drag_kg_per_m2_s);
+
   // Face quantities, face j at z = j Δz, j = 0 (the wall) … slabs() (the top), from the current state.
   std::vector<double> mixing_length_m() const;  // l_j, 0 on the wall face; all 0 if mixing_length off
   // ν_t,j = l_j² |∂u/∂z|_j: 0 on the wall (l_0 = 0) and on a stress-free top; on a free-stream top

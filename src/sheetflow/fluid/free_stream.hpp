@@ -47,7 +47,9 @@ class FreeStream {
   };
   using Shape = std::variant<Sine, HalfSinePulse, Series, Steady>;
 
-  explicit FreeStream(Shape shape) : shape_(std::move(shape)) {}
+  // Built in place: moving a whole variant trips GCC 12's -Wmaybe-uninitialized under the sanitizers.
+  template <class Alternative>
+  explicit FreeStream(Alternative a) : shape_(std::in_place_type<Alternative>, std::move(a)) {}
   Shape shape_;
 };
 
