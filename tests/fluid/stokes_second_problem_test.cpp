@@ -95,9 +95,9 @@ TEST(StokesSecondProblem, ErrorFallsAtSecondOrderInSlabThickness) {
       for (std::size_t k = 0; k < fine[m].size(); ++k) fine[m][k] = 2.0 * fine[m][k] - coarse[m][k];
     }
     errors.push_back(max_relative_error(fine, per_delta, periods));
-    const double order = errors.size() > 1 ? std::log2(errors[errors.size() - 2] / errors.back()) : NAN;
-    std::printf("  1/%-7d  %.5f    %.3e    %.3e          %.2f\n", per_delta, delta / per_delta * 1e3, errors.back(),
-                euler_error, order);
+    std::printf("  1/%-7d  %.5f    %.3e    %.3e", per_delta, delta / per_delta * 1e3, errors.back(), euler_error);
+    if (errors.size() > 1) std::printf("          %.2f", std::log2(errors[errors.size() - 2] / errors.back()));
+    std::printf("\n");
   }
   for (std::size_t i = 1; i < errors.size(); ++i) {
     EXPECT_GT(std::log2(errors[i - 1] / errors[i]), 1.8) << "refinement " << i;
