@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -81,6 +82,7 @@ TEST(Settling, ASphereInStillWaterReachesTheTerminalVelocityOfTheDragLaw) {
   double c = 0.0;
   const double w = fall_speed_after(CompositeShape::sphere(0.5 * d), 0.5, &c);
   const double expected = settling_speed(d, kQuartz, c);
+  std::cout << "sphere d = 1.1 mm: settles at " << w << " m/s, drag law " << expected << " m/s\n";
   EXPECT_NEAR(w / expected, 1.0, 0.01) << "measured " << w << " m/s, drag law " << expected << " m/s";
   EXPECT_GT(expected, 0.1);  // ~0.15 m/s for a 1.1 mm quartz sphere: the test is not of a vanishing speed
 }
@@ -90,6 +92,8 @@ TEST(Settling, TheBeachSandGrainSettlesAsItsVolumeEquivalentSphere) {
   const double d = grain.equivalent_diameter();
   double c = 0.0;
   const double w = fall_speed_after(grain, 0.5, &c);
+  std::cout << "beach-sand grain d_n = " << d << " m: settles at " << w << " m/s, drag law "
+            << settling_speed(d, kQuartz, c) << " m/s\n";
   EXPECT_NEAR(w / settling_speed(d, kQuartz, c), 1.0, 0.01) << "measured " << w << " m/s";
 }
 
@@ -122,6 +126,8 @@ TEST(Settling, AUniformSuspensionSettlesAtTheHinderedVelocityOfTheConcentrationC
   }
   const double measured = sum / count;
   const double clear = settling_speed(d, kQuartz, 0.0), hindered = settling_speed(d, kQuartz, c);
+  std::cout << "suspension c = 0.3: settles at " << measured << " m/s, hindered " << hindered << " m/s, clear water "
+            << clear << " m/s\n";
   EXPECT_NEAR(measured / hindered, 1.0, 0.01) << "measured " << measured << " m/s, hindered " << hindered
                                               << " m/s, clear water " << clear << " m/s";
   EXPECT_LT(hindered, 0.8 * clear);  // the correction matters at this concentration
@@ -170,6 +176,8 @@ TEST(AddedMass, AQuartzGrainLagsTheFluidAsTheEffectiveMassPredicts) {
   sim.run_steps(200);
   const double t = sim.world().time;
   const double early = 1.5 * kRho * g_fs * t / (kQuartz + 0.5 * kRho);
+  const double early_measured = sim.world().bodies.velocity[0].x;
+  std::cout << "early: " << early_measured << " m/s against " << early << " m/s\n";
   EXPECT_NEAR(sim.world().bodies.velocity[0].x / early, 1.0, 0.01);
   // Without added mass the grain would follow ρ G t / ρ_s instead: 0.377 G t against 0.476 G t.
   EXPECT_GT(sim.world().bodies.velocity[0].x, 1.2 * kRho * g_fs * t / kQuartz);
@@ -177,6 +185,9 @@ TEST(AddedMass, AQuartzGrainLagsTheFluidAsTheEffectiveMassPredicts) {
   sim.run_steps(19800);
   const double d = 1.1e-3, c = std::numbers::pi * d * d * d / 6.0 / (0.02 * 0.02 * 1e-3);
   const double expected = accelerated_grain_speed(d, kQuartz, c, g_fs, sim.world().time);
+  std::cout << "quartz grain pushed by G = 0.5 m/s^2: u_s(" << sim.world().time << " s) = "
+            << sim.world().bodies.velocity[0].x << " m/s, independent integration " << expected << " m/s; at "
+            << t << " s: " << early << " m/s expected from the effective mass\n";
   EXPECT_NEAR(sim.world().bodies.velocity[0].x / expected, 1.0, 2e-3) << expected;
 }
 
@@ -223,6 +234,8 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
   }
   const double particle_gain = half_step_momentum() - particle_start;
   const double total = fluid_gain + particle_gain;
+  std::cout << "fluid gained " << fluid_gain << ", grains " << particle_gain << ", impulse " << impulse
+            << " kg m/s; mismatch " << total - impulse << "\n";
   ASSERT_GT(std::abs(particle_gain), 1e-8);  // the grains did exchange momentum
   EXPECT_NEAR(total, impulse, 1e-12 * (std::abs(fluid_gain) + std::abs(particle_gain) + std::abs(impulse)))
       << "fluid " << fluid_gain << ", grains " << particle_gain << ", impulse " << impulse;
