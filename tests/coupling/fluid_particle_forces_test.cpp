@@ -13,6 +13,8 @@
 #include "sheetflow/coupling/fluid_particle_forces.hpp"
 #include "sheetflow/coupling/slab_concentration.hpp"
 #include "sheetflow/engine/simulation.hpp"
+#include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/scene/scene_builder.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -284,6 +286,22 @@ TEST(Coupling, APackedLayerUnderTheKingWaveStaysBounded) {
   sim.run_steps(50000);  // 0.5 s
   for (const double u : sim.fluid()->column().velocity()) EXPECT_LT(std::abs(u), 1.5);
   for (const Vec3& v : sim.world().bodies.velocity) EXPECT_LT(norm(v), 1.5);
+}
+
+TEST(BedSlope, TheBuoyantWeightOfAGrainTurnsWithTheBedSlope) {
+  const CaseSpec spec = read_case_text(
+      "[domain]\nlength_x_m = 0.01\nlength_y_m = 0.01\nheight_m = 0.05\nbed_slope = 0.16\n"
+      "[[grains]]\ncount = 1\nshape = \"sphere\"\ndiameter_m = 0.0011\nz_min_m = 0.02\nz_max_m = 0.03\n"
+      "[fluid]\n",
+      "case.toml");
+  auto sim = make_simulation(spec, build_world(spec));
+  const Bodies& b = sim->world().bodies;
+  const double beta = std::atan(0.16);
+  const Vec3 expected = Vec3{std::sin(beta), 0.0, -std::cos(beta)} * ((kQuartz - kRho) * b.volume[0] * kG);
+  // At rest in still water the grain feels its buoyant weight only, along the turned gravity: +x down-slope.
+  EXPECT_NEAR(b.force[0].x, expected.x, 1e-12 * norm(expected));
+  EXPECT_NEAR(b.force[0].z, expected.z, 1e-12 * norm(expected));
+  EXPECT_GT(b.force[0].x, 0.0);
 }
 
 TEST(DragLaw, TheCorrectionIsOneInClearWaterAndGrowsWithConcentration) {

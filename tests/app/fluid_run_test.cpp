@@ -1,0 +1,77 @@
+// `sheetflow run` of cases with a fluid: the fluid alone follows its free stream, and grains in water write
+// the fluid outputs beside the usual ones.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sheetflow_binary.hpp"
+
+namespace sheetflow {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_text;
+using testing::RunResult;
+using testing::sheetflow_in;
+using testing::TempFolder;
+using testing::write_text;
+
+std::vector<std::vector<double>> rows_of(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(FluidRun, TheFluidAloneRunsFromACaseAndItsUpperSlabsFollowTheFreeStream) {
+  TempFolder tmp;
+  // Laminar 2 cm column, Stokes layer of 1.2 mm: far from the wall the fluid moves with U∞.
+  write_text(tmp.path() / "case.toml",
+             "[fluid]\nslabs = 40\nslab_thickness_m = 0.0005\nmixing_length = false\n"
+             "[fluid.free_stream]\nkind = \"sine\"\namplitude_m_per_s = 0.5\nperiod_s = 1.0\n"
+             "[time]\nduration_s = 1.0\ndt_s = 0.001\n[output]\ninterval_s = 0.05\ndirectory = \"out\"\n");
+  const RunResult r = sheetflow_in(tmp.path(), "run -q case.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const fs::path out = tmp.path() / "out";
+  for (const char* f : {"fluid_profiles.csv", "fluid_series.csv", "timeseries.csv", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".partial") << "left unfinished: " << e.path();
+  const auto series = rows_of(read_text(out / "fluid_series.csv"));
+  ASSERT_EQ(series.size(), 21u);  // t = 0, 0.05, ..., 1
+  for (const auto& row : series) EXPECT_NEAR(row[2], row[1], 0.01 * 0.5) << "t = " << row[0];
+  const auto profiles = rows_of(read_text(out / "fluid_profiles.csv"));
+  EXPECT_EQ(profiles.size(), 21u * 40u);
+  EXPECT_NE(read_text(out / "summary.json").find("\"contact_duration_s\": null"), std::string::npos);
+}
+
+TEST(FluidRun, GrainsInWaterWriteTheFluidProfilesWithTheirConcentration) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml",
+             "[domain]\nlength_x_m = 0.006\nlength_y_m = 0.006\nheight_m = 0.02\n"
+             "[fixed_layer]\nball_diameter_m = 0.001\n"
+             "[[grains]]\ncount = 20\ndiameter_m = 0.001\nz_min_m = 0.0012\nz_max_m = 0.012\n"
+             "[fluid]\nslabs = 20\n[fluid.free_stream]\nkind = \"sine\"\namplitude_m_per_s = 0.3\nperiod_s = 2.0\n"
+             "[time]\nduration_s = 0.02\n[output]\ninterval_s = 0.01\ndirectory = \"out\"\n");
+  const RunResult r = sheetflow_in(tmp.path(), "run -q case.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto profiles = rows_of(read_text(tmp.path() / "out" / "fluid_profiles.csv"));
+  ASSERT_EQ(profiles.size(), 3u * 20u);
+  double solids = 0.0;
+  for (std::size_t k = 0; k < 20; ++k) solids += profiles[k][5] * 0.006 * 0.006 * 0.001;  // uncapped c
+  // 20 grains and the 36 fixed balls of 1 mm: their volume is in the column.
+  EXPECT_NEAR(solids, 56 * 3.14159265358979 / 6.0 * 1e-9, 1e-12);
+}
+
+}  // namespace
+}  // namespace sheetflow
