@@ -23,6 +23,7 @@ struct ContactStats {
   double max_overlap_ratio = 0.0;    // largest overlap / diameter of the smaller ball
   double max_overlap_m = 0.0;
   std::uint32_t max_overlap_ball = 0;
+  Vec3 force_from_fixed{};           // N: total force of fixed balls and walls on mobile bodies (momentum in)
 };
 
 // Tangential-spring history of every (ball, wall) pair, wall-major.
@@ -91,6 +92,8 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     bodies.torque[bi] += cross(arm_i, f);
     bodies.force[bj] -= f;
     bodies.torque[bj] -= cross(arm_j, f);
+    if (bodies.inv_mass[bi] == 0.0) stats.force_from_fixed -= f;
+    else if (bodies.inv_mass[bj] == 0.0) stats.force_from_fixed += f;
     ++stats.contacts;
     stats.mobile_ends += (bodies.inv_mass[bi] != 0.0) + (bodies.inv_mass[bj] != 0.0);
     detail::track_overlap(stats, overlap, 2.0 * std::min(ri, rj), i);
@@ -121,6 +124,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
       const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt);
       bodies.force[bi] += f;
       bodies.torque[bi] += cross(arm, f);
+      stats.force_from_fixed += f;
       ++stats.contacts;
       ++stats.wall_contacts;
       ++stats.mobile_ends;

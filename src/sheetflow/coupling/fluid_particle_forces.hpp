@@ -37,6 +37,9 @@ class FluidCoupling {
   // drag the fluid as obstacles.
   void exchange(World& w, double t_s, double dt_s);
 
+  // Still water until t_s, then the free stream from its own t = 0 (a bed settles before the wave).
+  void start_forcing_at(double t_s) { free_stream_ = free_stream_.starting_at(t_s); }
+
   const FluidColumn& column() const { return column_; }
   const FreeStream& free_stream() const { return free_stream_; }
   const CouplingSettings& settings() const { return s_; }

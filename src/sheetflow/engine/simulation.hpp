@@ -48,6 +48,7 @@ class Simulation {
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
   const FluidCoupling* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
+  FluidCoupling* fluid() { return fluid_ ? &*fluid_ : nullptr; }
   bool has_balls() const { return world_.balls.size() > 0; }
   // Recomputes forces for the current state (after the world was edited from outside, e.g. gravity tilted),
   // leaving the tangential springs as they are: calling it twice changes nothing.

@@ -53,6 +53,27 @@ FreeStream FreeStream::half_sine_pulse(double amplitude_m_per_s, double duration
   return FreeStream(HalfSinePulse{amplitude_m_per_s, duration_s});
 }
 
+FreeStream FreeStream::half_sine_pulses(double amplitude_m_per_s, double duration_s, double repeat_s) {
+  FreeStream f = half_sine_pulse(amplitude_m_per_s, duration_s);
+  if (!(std::isfinite(repeat_s) && repeat_s >= duration_s))
+    refuse("half_sine_pulse", "repeat_s", repeat_s, "is shorter than the pulse; give the wave period (>= the pulse length)");
+  std::get<HalfSinePulse>(f.shape_).repeat = repeat_s;
+  return f;
+}
+
+FreeStream FreeStream::starting_at(double start_s) const {
+  if (!std::isfinite(start_s)) refuse("start", "start_s", start_s, "is not a finite number");
+  FreeStream f = *this;
+  f.start_s_ = start_s;
+  return f;
+}
+
+double FreeStream::velocity_m_per_s(double t) const { return t < start_s_ ? 0.0 : local_velocity(t - start_s_); }
+
+double FreeStream::acceleration_m_per_s2(double t) const {
+  return t < start_s_ ? 0.0 : local_acceleration(t - start_s_);
+}
+
 FreeStream FreeStream::series(std::vector<double> time_s, std::vector<double> velocity_m_per_s) {
   if (time_s.size() != velocity_m_per_s.size()) {
     throw std::invalid_argument("free stream (series): " + std::to_string(time_s.size()) + " times but " +
@@ -87,12 +108,13 @@ std::size_t FreeStream::Series::segment(double t) const {
   return static_cast<std::size_t>(std::upper_bound(time.begin(), time.end(), t) - time.begin()) - 1;
 }
 
-double FreeStream::velocity_m_per_s(double t) const {
+double FreeStream::local_velocity(double t) const {
   struct {
     double t;
     double operator()(const Sine& s) const { return s.amplitude * std::sin(s.angular_frequency * t + s.phase); }
     double operator()(const HalfSinePulse& p) const {
-      return t >= 0.0 && t < p.duration ? p.amplitude * std::sin(pi * t / p.duration) : 0.0;
+      const double tp = p.phase_time(t);
+      return tp >= 0.0 && tp < p.duration ? p.amplitude * std::sin(pi * tp / p.duration) : 0.0;
     }
     double operator()(const Series& s) const {
       if (t <= s.time.front()) return s.velocity.front();
@@ -106,14 +128,15 @@ double FreeStream::velocity_m_per_s(double t) const {
   return std::visit(at, shape_);
 }
 
-double FreeStream::acceleration_m_per_s2(double t) const {
+double FreeStream::local_acceleration(double t) const {
   struct {
     double t;
     double operator()(const Sine& s) const {
       return s.amplitude * s.angular_frequency * std::cos(s.angular_frequency * t + s.phase);
     }
     double operator()(const HalfSinePulse& p) const {
-      return t >= 0.0 && t < p.duration ? p.amplitude * pi / p.duration * std::cos(pi * t / p.duration) : 0.0;
+      const double tp = p.phase_time(t);
+      return tp >= 0.0 && tp < p.duration ? p.amplitude * pi / p.duration * std::cos(pi * tp / p.duration) : 0.0;
     }
     double operator()(const Series& s) const {
       if (t < s.time.front() || t >= s.time.back()) return 0.0;

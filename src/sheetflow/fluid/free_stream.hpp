@@ -2,6 +2,7 @@
 // G(t) = dU∞/dt = −(1/ρ) ∂p/∂x of the uniform pressure gradient that drives the fluid and the grains.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <utility>
 #include <variant>
@@ -16,6 +17,8 @@ class FreeStream {
   // U∞ = U sin(π t / T_p) for 0 ≤ t < T_p (T_p the pulse duration, half a period of the sine), then rest;
   // U∞ = 0 before t = 0. G = (Uπ/T_p) cos(π t/T_p) on the same interval, 0 outside it (it jumps at 0 and T_p).
   static FreeStream half_sine_pulse(double amplitude_m_per_s, double duration_s);
+  // The pulse repeated every repeat_s (> duration_s): each period a half sine, then rest until the next.
+  static FreeStream half_sine_pulses(double amplitude_m_per_s, double duration_s, double repeat_s);
   // U∞ piecewise linear through (t_i, U_i), times strictly increasing, at least two points, all finite. G is
   // the slope of the segment [t_i, t_{i+1}) holding t; before t_0 and from t_last on, U∞ is held at the end
   // value and G = 0.
@@ -24,6 +27,11 @@ class FreeStream {
   // U∞ = G t, the velocity that gradient gives a frictionless fluid from rest, so dU∞/dt = G still holds.
   // Meant for a stress-free top; a free-stream top would be dragged at G t.
   static FreeStream steady(double acceleration_m_per_s2);
+
+  // The same forcing started at start_s: still (U∞ = 0, G = 0) before it, f(t − start_s) after (a bed
+  // settles in still water first).
+  FreeStream starting_at(double start_s) const;
+  double start_s() const { return start_s_; }
 
   double velocity_m_per_s(double t_s) const;
   double acceleration_m_per_s2(double t_s) const;
@@ -37,6 +45,8 @@ class FreeStream {
   };
   struct HalfSinePulse {
     double amplitude, duration;
+    double repeat = 0.0;  // 0: once
+    double phase_time(double t) const { return repeat > 0.0 && t >= 0.0 ? std::fmod(t, repeat) : t; }
   };
   struct Series {
     std::vector<double> time, velocity;
@@ -50,7 +60,11 @@ class FreeStream {
   // Built in place: moving a whole variant trips GCC 12's -Wmaybe-uninitialized under the sanitizers.
   template <class Alternative>
   explicit FreeStream(Alternative a) : shape_(std::in_place_type<Alternative>, std::move(a)) {}
+  double local_velocity(double t) const;
+  double local_acceleration(double t) const;
+
   Shape shape_;
+  double start_s_ = 0.0;
 };
 
 }  // namespace sheetflow

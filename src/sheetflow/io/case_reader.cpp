@@ -227,6 +227,37 @@ void read_fluid(TomlTableReader& t, FluidSpec& f, const std::string& base_dir) {
   t.finish();
 }
 
+void read_sheet_flow(TomlTableReader& t, CaseSpec& c) {
+  SheetFlowSpec f;
+  f.settle_s = t.number("settle_s", f.settle_s);
+  if (const auto n = t.integer("periods")) {
+    t.require(*n >= 1 && *n <= 100000, "periods", "must be between 1 and 100000");
+    f.periods = static_cast<std::size_t>(*n);
+  }
+  if (const auto n = t.integer("discarded_periods")) {
+    t.require(*n >= 0 && static_cast<std::size_t>(*n) < f.periods, "discarded_periods",
+              "must be >= 0 and leave at least one scored period (below periods)");
+    f.discarded_periods = static_cast<std::size_t>(*n);
+  }
+  t.require(f.discarded_periods < f.periods, "periods", "must exceed discarded_periods (at least one period is scored)");
+  if (const auto n = t.integer("profile_phases")) {
+    t.require(*n >= 0 && *n <= 1000, "profile_phases", "must be between 0 and 1000");
+    f.profile_phases = static_cast<std::size_t>(*n);
+  }
+  f.bin_m = t.number("bin_m", f.bin_m);
+  f.sheet_concentration = t.number("sheet_concentration", f.sheet_concentration);
+  f.bed_concentration = t.number("bed_concentration", f.bed_concentration);
+  f.moving_fraction = t.number("moving_fraction", f.moving_fraction);
+  t.require(f.settle_s >= 0.0, "settle_s", "must be >= 0 (s)");
+  t.require(f.bin_m > 0.0, "bin_m", "must be positive (m)");
+  t.require(f.sheet_concentration > 0.0 && f.sheet_concentration < f.bed_concentration, "sheet_concentration",
+            "must be in (0, bed_concentration) (0.08: the sheet layer's upper edge)");
+  t.require(f.bed_concentration < 1.0, "bed_concentration", "must be below 1 (0.3)");
+  t.require(f.moving_fraction > 0.0 && f.moving_fraction < 1.0, "moving_fraction", "must be in (0, 1)");
+  t.finish();
+  c.sheet_flow = f;
+}
+
 void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   CriticalAngleSpec a;
   a.gamma2_rad = numbers_or_angles(t, "gamma2", a.gamma2_rad, true);
@@ -372,6 +403,13 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
     s->finish();
   }
+  if (auto s = t.table("sheet_flow")) {
+    read_sheet_flow(*s, c);
+    const bool wave = c.fluid && (c.fluid->free_stream.kind == FreeStreamKind::sine ||
+                                  c.fluid->free_stream.kind == FreeStreamKind::half_sine_pulse);
+    t.require(wave, "sheet_flow",
+              "needs a [fluid] whose [fluid.free_stream] kind is \"sine\" or \"half_sine_pulse\" (its period sets the cycles)");
+  }
   if (auto s = t.table("critical_angle")) {
     read_critical_angle(*s, c);
     t.require(c.grains.size() == 1, "grains",
@@ -503,6 +541,16 @@ std::string write_case_toml(const CaseSpec& c) {
     }
     fluid.insert("free_stream", stream);
     root.insert("fluid", fluid);
+  }
+  if (const auto& f = c.sheet_flow) {
+    root.insert("sheet_flow", toml::table{{"settle_s", f->settle_s},
+                                          {"periods", static_cast<std::int64_t>(f->periods)},
+                                          {"discarded_periods", static_cast<std::int64_t>(f->discarded_periods)},
+                                          {"profile_phases", static_cast<std::int64_t>(f->profile_phases)},
+                                          {"bin_m", f->bin_m},
+                                          {"sheet_concentration", f->sheet_concentration},
+                                          {"bed_concentration", f->bed_concentration},
+                                          {"moving_fraction", f->moving_fraction}});
   }
   if (const auto& a = c.critical_angle) {
     toml::array g2, ratio;

@@ -97,7 +97,7 @@ enum class FreeStreamKind { none, sine, half_sine_pulse, series, steady };
 struct FreeStreamSpec {
   FreeStreamKind kind = FreeStreamKind::none;
   double amplitude_m_per_s = 1.18;   // U (sine and half-sine pulse)
-  double period_s = 4.64;            // T; the pulse lasts T/2, then the fluid is driven no more
+  double period_s = 4.64;            // T; half_sine_pulse: a pulse of T/2 then rest for T/2, every period
   double phase_rad = 0.0;            // sine: U∞ = U sin(2π t/T + phase)
   double pressure_gradient_m_per_s2 = 0.0;  // steady: G = dU∞/dt = −(1/ρ) ∂p/∂x, constant
   std::string series_file;           // series: CSV with columns time_s, velocity_m_per_s
@@ -131,6 +131,18 @@ struct CriticalAngleSpec {
   double min_hold_s = 0.1;
 };
 
+// The sheet-flow experiment (SPEC §7): settle in still water, then wave periods, the first discarded.
+struct SheetFlowSpec {
+  double settle_s = 0.5;                // still water before the wave starts, s
+  std::size_t periods = 5;              // wave periods run after settling
+  std::size_t discarded_periods = 1;    // not scored (spin-up)
+  std::size_t profile_phases = 8;       // profiles written at this many phases of every scored period
+  double bin_m = 0.25e-3;               // height bins of the bed measures (volume slices), m
+  double sheet_concentration = 0.08;    // upper edge of the sheet layer: c falls below this
+  double bed_concentration = 0.3;       // bed surface: c falls below this
+  double moving_fraction = 0.05;        // lower edge: grains move faster than this fraction of |U∞|
+};
+
 struct CaseSpec {
   std::string title = "untitled case";
   std::uint64_t seed = 1;
@@ -147,6 +159,7 @@ struct CaseSpec {
   OutputSpec output;
   std::optional<CriticalAngleSpec> critical_angle;
   std::optional<FluidSpec> fluid;
+  std::optional<SheetFlowSpec> sheet_flow;
 };
 
 }  // namespace sheetflow

@@ -232,7 +232,7 @@ FreeStream make_free_stream(const FreeStreamSpec& f) {
     case FreeStreamKind::sine:
       return FreeStream::sine(f.amplitude_m_per_s, f.period_s, f.phase_rad);
     case FreeStreamKind::half_sine_pulse:
-      return FreeStream::half_sine_pulse(f.amplitude_m_per_s, 0.5 * f.period_s);
+      return FreeStream::half_sine_pulses(f.amplitude_m_per_s, 0.5 * f.period_s, f.period_s);
     case FreeStreamKind::series:
       return FreeStream::series(f.series_time_s, f.series_velocity_m_per_s);
     case FreeStreamKind::steady:

@@ -1,0 +1,119 @@
+// `sheetflow sheet-flow CASE.toml`: a bed under wave periods, its transport per half cycle (SPEC §7).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "sheetflow/app/commands.hpp"
+#include "sheetflow/app/plot_script.hpp"
+#include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/sheet_flow_writer.hpp"
+#include "sheetflow/io/state_file.hpp"
+#include "sheetflow/protocols/sheet_flow.hpp"
+#include "sheetflow/scene/scene_builder.hpp"
+
+namespace sheetflow::app {
+
+namespace {
+
+struct Args {
+  std::string case_file, output;
+  bool overwrite = false, quiet = false, no_plot = false;
+};
+
+std::string shape_name(const CaseSpec& spec) {
+  std::string name;
+  for (const auto& g : spec.grains) {
+    const std::string n = g.shape == ShapeKind::sphere ? "spheres" : "composites";
+    if (name.find(n) == std::string::npos) name += (name.empty() ? "" : "+") + n;
+  }
+  return name.empty() ? "none" : name;
+}
+
+int run(const Args& a) {
+  namespace fs = std::filesystem;
+  CaseSpec spec = read_case_file(a.case_file);
+  if (!spec.sheet_flow)
+    throw CaseError(a.case_file + ": no [sheet_flow] table; this command needs one (see examples/king1991/)");
+  if (!a.output.empty()) spec.output.directory = a.output;
+  World world = build_world(spec);
+  std::size_t mobile = 0, fixed = 0;
+  for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
+  EngineSetup setup;
+  auto sim = make_simulation(spec, std::move(world), &setup);
+  const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite);
+
+  const SheetFlowSpec& f = *spec.sheet_flow;
+  SheetFlowSettings s;
+  s.period_s = spec.fluid->free_stream.period_s;
+  s.velocity_scale_m_per_s = std::abs(spec.fluid->free_stream.amplitude_m_per_s);
+  s.settle_s = f.settle_s;
+  s.periods = f.periods;
+  s.discarded_periods = f.discarded_periods;
+  s.profile_phases = f.profile_phases;
+  s.output_interval_s = spec.output.interval_s;
+  s.levels = {f.bin_m, f.sheet_concentration, f.bed_concentration, f.moving_fraction};
+  const double total_s = s.settle_s + static_cast<double>(s.periods) * s.period_s;
+  if (!a.quiet)
+    std::fprintf(stderr,
+                 "%s\n  %zu mobile bodies (%s), %zu fixed; tan(beta) = %g; dt = %.4g s = t_c/%.1f; settle %.3g s, "
+                 "then %zu periods of %.4g s (first %zu not scored)\n",
+                 spec.title.c_str(), mobile, shape_name(spec).c_str(), fixed, spec.domain.bed_slope, setup.time_step.dt,
+                 setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods);
+  SheetFlowWriter writer(dir.string());
+  Progress progress("sheet-flow", total_s, a.quiet);
+  SheetFlowResult r;
+  try {
+    r = run_sheet_flow(*sim, s, writer, &progress);
+  } catch (...) {
+    write_state_file((dir / "failed_state.csv").string(), sim->world());
+    throw;
+  }
+  writer.finish();
+  write_state_file((dir / "final_state.csv").string(), sim->world());
+  SheetFlowSummary sum;
+  sum.title = spec.title;
+  sum.shape = shape_name(spec);
+  sum.bed_slope = spec.domain.bed_slope;
+  sum.period_s = s.period_s;
+  sum.amplitude_m_per_s = spec.fluid->free_stream.amplitude_m_per_s;
+  sum.mobile_bodies = mobile;
+  sum.fixed_bodies = fixed;
+  sum.dt_s = setup.time_step.dt;
+  sum.steps = r.steps;
+  sum.wall_seconds = r.wall_seconds;
+  write_text_atomically(dir / "summary.json", sheet_flow_summary_json(sum, r.cycles));
+  if (!a.quiet) {
+    for (const auto& c : r.cycles)
+      if (c.scored && c.part != "period")
+        std::fprintf(stderr, "  period %zu %-11s Q = %.4g m^2 (peak q %.4g m^2/s)\n", c.period, c.part.c_str(),
+                     c.transport_m2, c.peak_rate_m2_per_s);
+    std::fprintf(stderr, "done: %llu steps in %s\n", static_cast<unsigned long long>(r.steps),
+                 format_duration(r.wall_seconds).c_str());
+  }
+  if (!a.no_plot) run_plot_script("plot_sheet_flow.py", dir);
+  std::cout << "results: " << dir.string()
+            << "/ (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, flux.png, profiles.png)\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_sheet_flow_command(CLI::App& cli) {
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = cli.add_subcommand("sheet-flow", "Sheet flow under waves: transport per half cycle (King's tunnel)");
+  sub->add_option("case", args->case_file, "Case file (TOML) with [fluid] and [sheet_flow] tables")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("-o,--output", args->output, "Output folder (overrides output.directory)");
+  sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different case");
+  sub->add_flag("--no-plot", args->no_plot, "Do not draw flux.png and profiles.png");
+  sub->add_flag("-q,--quiet", args->quiet, "No progress output");
+  sub->callback([args]() {
+    if (run(*args) != 0) throw CLI::RuntimeError(1);
+  });
+}
+
+}  // namespace sheetflow::app
