@@ -131,7 +131,14 @@ void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::
   std::vector<Vec3> centres;
   std::vector<double> radii;
   const double z_top = g.z_max_m.value();
-  for (std::size_t k = 0; k < g.count; ++k) {
+  // Largest first: small grains fill the gaps the large ones leave (identical grains keep their order).
+  std::vector<std::size_t> order(g.count);
+  for (std::size_t k = 0; k < g.count; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return bounding_radius(shapes[a]) > bounding_radius(shapes[b]);
+  });
+  for (std::size_t placed_count = 0; placed_count < g.count; ++placed_count) {
+    const std::size_t k = order[placed_count];
     const double rho = bounding_radius(shapes[k]);
     if (!(z_top - g.z_min_m > 2.0 * rho))
       throw std::invalid_argument(group_key(gi, "z_max_m") + ": the region is thinner than one grain");
@@ -152,7 +159,7 @@ void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::
     }
     if (!placed) {
       std::ostringstream m;
-      m << group_key(gi, "count") << ": could place only " << k << " of " << g.count
+      m << group_key(gi, "count") << ": could place only " << placed_count << " of " << g.count
         << " bodies at random without overlap; lower the count, enlarge the region, or use placement = \"lattice\"";
       throw std::invalid_argument(m.str());
     }
