@@ -73,5 +73,44 @@ TEST(FluidRun, GrainsInWaterWriteTheFluidProfilesWithTheirConcentration) {
   EXPECT_NEAR(solids, 56 * 3.14159265358979 / 6.0 * 1e-9, 1e-12);
 }
 
+// 40 spheres under a short wave: seconds, not physics (the physics is in tests/protocols/sheet_flow_test.cpp).
+std::string tiny_sheet_flow(double slope, const std::string& dir) {
+  return "[domain]\nlength_x_m = 0.006\nlength_y_m = 0.006\nheight_m = 0.02\nbed_slope = " + std::to_string(slope) +
+         "\n[fixed_layer]\nball_diameter_m = 0.001\n"
+         "[[grains]]\ncount = 40\nshape = \"sphere\"\ndiameter_m = 0.001\nplacement = \"random\"\nz_min_m = 0.0012\n"
+         "z_max_m = 0.008\n[fluid]\nslabs = 20\n[fluid.free_stream]\nkind = \"sine\"\namplitude_m_per_s = 0.8\n"
+         "period_s = 0.1\n[sheet_flow]\nsettle_s = 0.02\nperiods = 2\ndiscarded_periods = 1\nprofile_phases = 4\n"
+         "[output]\ninterval_s = 0.005\ndirectory = \"" + dir + "\"\n";
+}
+
+TEST(SheetFlowCommand, WritesFluxCyclesProfilesAndASummaryThatTheReportTurnsIntoFigures) {
+  TempFolder tmp;
+  write_text(tmp.path() / "flat.toml", tiny_sheet_flow(0.0, "flat"));
+  write_text(tmp.path() / "steep.toml", tiny_sheet_flow(0.1, "steep"));
+  for (const char* c : {"flat.toml", "steep.toml"}) {
+    const RunResult r = sheetflow_in(tmp.path(), std::string("sheet-flow -q --no-plot ") + c);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const fs::path out = tmp.path() / "flat";
+  for (const char* f : {"flux.csv", "cycles.csv", "profiles.csv", "summary.json", "final_state.csv", "case.resolved.toml"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  const std::string cycles = read_text(out / "cycles.csv");
+  EXPECT_NE(cycles.find("1,first_half,1,"), std::string::npos) << cycles;
+  EXPECT_NE(cycles.find("0,first_half,0,"), std::string::npos) << "period 0 is discarded: " << cycles;
+  EXPECT_EQ(rows_of(read_text(out / "profiles.csv")).size(), 4u * 20u);  // 4 phases of the one scored period
+  const RunResult rep = sheetflow_in(tmp.path(), "report -o report flat steep");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  for (const char* f : {"figure4.png", "figure4.csv", "figure5.png", "figure5.csv"})
+    EXPECT_TRUE(fs::is_regular_file(tmp.path() / "report" / f)) << f;
+}
+
+TEST(SheetFlowCommand, ACaseWithoutASheetFlowTableIsRefused) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", "[fluid]\n");
+  const RunResult r = sheetflow_in(tmp.path(), "sheet-flow case.toml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("[sheet_flow]"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace sheetflow

@@ -104,6 +104,26 @@ TEST(FluidCase, ResolvedFluidCaseReadsBackAsTheSameSpec) {
   }
 }
 
+TEST(FluidCase, TheSheetFlowTableReadsBackAsTheSameSpec) {
+  const CaseSpec c = read_case_text(
+      "[fluid]\n[fluid.free_stream]\nkind = \"half_sine_pulse\"\n[sheet_flow]\nsettle_s = 0.7\nperiods = 6\n"
+      "discarded_periods = 2\nprofile_phases = 12\nbin_m = 0.0002\nsheet_concentration = 0.1\n"
+      "bed_concentration = 0.35\nmoving_fraction = 0.02\n",
+      "case.toml");
+  const CaseSpec r = read_case_text(write_case_toml(c), "<resolved case>");
+  ASSERT_TRUE(r.sheet_flow);
+  const SheetFlowSpec &a = *c.sheet_flow, &b = *r.sheet_flow;
+  EXPECT_EQ(a.settle_s, 0.7);
+  EXPECT_EQ(b.settle_s, a.settle_s);
+  EXPECT_EQ(b.periods, 6u);
+  EXPECT_EQ(b.discarded_periods, 2u);
+  EXPECT_EQ(b.profile_phases, 12u);
+  EXPECT_EQ(b.bin_m, a.bin_m);
+  EXPECT_EQ(b.sheet_concentration, 0.1);
+  EXPECT_EQ(b.bed_concentration, 0.35);
+  EXPECT_EQ(b.moving_fraction, 0.02);
+}
+
 TEST(FluidCase, AFluidWithoutGrainsIsACaseAndGrainsWithoutAFluidStillNeedGrains) {
   EXPECT_NO_THROW(read_case_text("[fluid]\n", "case.toml"));
   EXPECT_THROW(read_case_text("[domain]\nheight_m = 0.1\n", "case.toml"), CaseError);
@@ -151,6 +171,12 @@ TEST(FluidCase, BadFluidValuesAreRefusedNamingTheKey) {
        {"`fluid.free_stream.file`", "nan.csv:3:", "`nan`"}},
       {"[fluid]\n[fluid.free_stream]\nkind = \"series\"\nfile = \"none.csv\"\n", {"`fluid.free_stream.file`", "cannot open"}},
       {"[domain]\nbed_slope = 1.5\n[fluid]\n", {"`domain.bed_slope`", "[-1, 1]"}},
+      {"[fluid]\n[sheet_flow]\n", {"`sheet_flow`", "sine"}},
+      {"[fluid]\n[fluid.free_stream]\nkind = \"sine\"\n[sheet_flow]\nperiods = 2\ndiscarded_periods = 2\n",
+       {"`sheet_flow.discarded_periods`", "scored"}},
+      {"[fluid]\n[fluid.free_stream]\nkind = \"sine\"\n[sheet_flow]\nsheet_concentration = 0.5\n",
+       {"`sheet_flow.sheet_concentration`", "bed_concentration"}},
+      {"[fluid]\n[fluid.free_stream]\nkind = \"sine\"\n[sheet_flow]\nperiod = 5\n", {"`sheet_flow.period`", "periods"}},
       {"[domain]\nbed_slope = 0.1\ngravity_m_per_s2 = [0.5, 0, -9.8]\n[fluid]\n", {"`domain.bed_slope`", "vertical"}},
   };
   for (const auto& c : cases) {

@@ -10,5 +10,6 @@ void add_shape_command(CLI::App& cli);
 void add_run_command(CLI::App& cli);
 void add_critical_angle_command(CLI::App& cli);
 void add_sheet_flow_command(CLI::App& cli);
+void add_report_command(CLI::App& cli);
 
 }  // namespace sheetflow::app

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   sheetflow::app::add_run_command(cli);
   sheetflow::app::add_critical_angle_command(cli);
   sheetflow::app::add_sheet_flow_command(cli);
+  sheetflow::app::add_report_command(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
