@@ -42,7 +42,12 @@ int run_in(const fs::path& dir, const std::string& args, std::string* err = null
 std::string with_duration(const std::string& text, const std::string& seconds) {
   const std::string key = "duration_s = ";
   const auto at = text.find(key);
-  if (at == std::string::npos) return text;
+  if (at == std::string::npos) {
+    // No duration given (the default 0.1 s applies): set one in the [time] table, or add the table.
+    const auto time = text.find("\n[time]\n");
+    if (time == std::string::npos) return text + "\n[time]\nduration_s = " + seconds + "\n";
+    return text.substr(0, time + 8) + "duration_s = " + seconds + "\n" + text.substr(time + 8);
+  }
   const auto value = at + key.size();
   const auto end = text.find_first_not_of("0123456789.eE+-", value);
   return text.substr(0, value) + seconds + (end == std::string::npos ? "" : text.substr(end));
