@@ -1,0 +1,58 @@
+#!/usr/bin/env python3
+"""Compares the critical angles of two critical-angle run folders seed by seed (e.g. the plain protocol
+against a faster one), using each folder's finished repeats (repeats/*.csv), and prints a Markdown table:
+per shape and seed both angles and their difference, then per shape n, mean and sd of each.
+
+Usage: python3 tools/compare_critical_angle.py RUN_A RUN_B [RUN_A2 RUN_B2 ...]
+"""
+import csv
+import glob
+import os
+import statistics
+import sys
+
+
+def repeats(run):
+    rows = {}
+    for path in glob.glob(os.path.join(run, "repeats", "*.csv")):
+        if path.endswith(".holds.csv"):
+            continue
+        with open(path) as f:
+            for r in csv.DictReader(f):
+                rows[(float(r["r2_over_r1"]), float(r["gamma2_over_pi"]), int(r["seed"]))] = float(r["critical_angle_deg"])
+    return rows
+
+
+def main():
+    args = sys.argv[1:]
+    if len(args) < 2 or len(args) % 2:
+        sys.exit(__doc__)
+    print("| shape (R2/R1, γ2/π) | seed | A (°) | B (°) | B − A (°) |")
+    print("|---|---|---|---|---|")
+    per_shape = {}
+    for a_dir, b_dir in zip(args[0::2], args[1::2]):
+        a, b = repeats(a_dir), repeats(b_dir)
+        for key in sorted(set(a) | set(b)):
+            ra, rb = a.get(key), b.get(key)
+            d = f"{rb - ra:+.1f}" if ra is not None and rb is not None else "–"
+            fa = f"{ra:.1f}" if ra is not None else "–"
+            fb = f"{rb:.1f}" if rb is not None else "–"
+            print(f"| {key[0]:g}, {key[1]:g} | {key[2]} | {fa} | {fb} | {d} |")
+            s = per_shape.setdefault(key[:2], ([], []))
+            if ra is not None:
+                s[0].append(ra)
+            if rb is not None:
+                s[1].append(rb)
+    print()
+    print("| shape (R2/R1, γ2/π) | n A | mean ± sd A (°) | n B | mean ± sd B (°) |")
+    print("|---|---|---|---|---|")
+    for key, (xa, xb) in sorted(per_shape.items()):
+        def fmt(x):
+            if not x:
+                return "–"
+            return f"{statistics.mean(x):.1f} ± {statistics.stdev(x):.1f}" if len(x) > 1 else f"{x[0]:.1f}"
+        print(f"| {key[0]:g}, {key[1]:g} | {len(xa)} | {fmt(xa)} | {len(xb)} | {fmt(xb)} |")
+
+
+if __name__ == "__main__":
+    main()
