@@ -17,14 +17,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from sheetflow_csv import read_csv  # noqa: E402
 
 TAN_PHI = 0.63
 
 
-def read_csv(path):
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True, dtype=None, encoding=None))
 
 
 def load(run):
@@ -73,8 +70,8 @@ def figure5(runs, out, bins=50):
     for s in runs:
         if s["bed_slope"] != 0.0:
             continue
-        flux = read_csv(os.path.join(s["run"], "flux.csv"))
-        cycles = read_csv(os.path.join(s["run"], "cycles.csv"))
+        flux = read_csv(text_columns=True, path=os.path.join(s["run"], "flux.csv"))
+        cycles = read_csv(text_columns=True, path=os.path.join(s["run"], "cycles.csv"))
         periods = sorted({int(c["period"]) for c in cycles if int(c["scored"]) == 1 and c["part"] == "period"})
         per = []
         for p in periods:

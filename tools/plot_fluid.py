@@ -13,12 +13,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from sheetflow_csv import read_csv  # noqa: E402
 
 
-def read_csv(path):
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True))
 
 
 def plot_fluid(run):

@@ -13,15 +13,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from sheetflow_csv import read_csv  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
 
-def read_csv(path):
-    """A CSV with one header row; lines starting with '#' are metadata and skipped."""
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True))
 
 
 def quat_rotate(q, v):
@@ -108,7 +104,6 @@ def main():
     if state.size and "x_m" in (state.dtype.names or ()):
         outs.append(plot_bed(run, state))
     if os.path.exists(os.path.join(run, "fluid_series.csv")):
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         from plot_fluid import plot_fluid
 
         outs.append(plot_fluid(run))

@@ -12,16 +12,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from sheetflow_csv import read_csv  # noqa: E402
 
 
-def read_csv(path):
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True, dtype=None, encoding=None))
 
 
 def scored_periods(run):
-    cycles = read_csv(os.path.join(run, "cycles.csv"))
+    cycles = read_csv(text_columns=True, path=os.path.join(run, "cycles.csv"))
     return sorted({int(c["period"]) for c in cycles if int(c["scored"]) == 1 and c["part"] == "period"})
 
 
@@ -37,7 +34,7 @@ def phase_average(flux, periods, bins=100):
 
 
 def plot_flux(run):
-    flux = read_csv(os.path.join(run, "flux.csv"))
+    flux = read_csv(text_columns=True, path=os.path.join(run, "flux.csv"))
     periods = scored_periods(run)
     grid, curves = phase_average(flux, periods)
     fig, ax = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
@@ -70,7 +67,7 @@ def plot_flux(run):
 
 
 def plot_profiles(run):
-    prof = read_csv(os.path.join(run, "profiles.csv"))
+    prof = read_csv(text_columns=True, path=os.path.join(run, "profiles.csv"))
     phases = np.unique(prof["phase"])
     fig, ax = plt.subplots(1, 3, figsize=(12, 5), sharey=True)
     colours = plt.cm.twilight(np.linspace(0, 1, len(phases), endpoint=False))

@@ -15,6 +15,7 @@
 #include "sheetflow/app/run_folder.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/fluid_writer.hpp"
+#include "sheetflow/io/json_text.hpp"
 #include "sheetflow/io/progress.hpp"
 #include "sheetflow/io/state_file.hpp"
 #include "sheetflow/io/time_series_writer.hpp"
@@ -32,33 +33,6 @@ struct RunArgs {
   bool quiet = false;
   bool print_default = false;
 };
-
-// A JSON string literal: quotes, back-slashes and control characters escaped.
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char code[8];
-      std::snprintf(code, sizeof code, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(ch)));
-      out += code;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
-// A JSON number, or null for what is undefined (a fluid-only run has no contact duration).
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
 
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
                          const TimedRunResult& r, std::size_t mobile, std::size_t fixed) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sheetflow/engine/simulation.hpp"
+#include "sheetflow/io/json_text.hpp"
 #include "sheetflow/protocols/bed_measures.hpp"
 
 namespace sheetflow {
@@ -63,14 +64,6 @@ void SheetFlowWriter::finish() {
 
 namespace {
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
-
 // "name": {"n": .., "mean": .., "sd": .., "peak_mean": ..} over the scored records of one part.
 std::string part_stats(const std::vector<CycleRecord>& cycles, const std::string& part) {
   double sum = 0.0, sum2 = 0.0, peak = 0.0;
@@ -89,16 +82,6 @@ std::string part_stats(const std::vector<CycleRecord>& cycles, const std::string
     << json_number(sd) << ", \"mean_peak_rate_m2_per_s\": " << json_number(n ? peak / static_cast<double>(n) : NAN)
     << "}";
   return o.str();
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) continue;
-    out += ch;
-  }
-  return out + "\"";
 }
 
 }  // namespace
