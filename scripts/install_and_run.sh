@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The README's first command: install packages, build a Release binary, run the built-in default case, plot it.
+# The README's first command: install packages, build a Release binary, run the main job on its built-in
+# default case (a short King sheet-flow run, examples/king1991/quick.toml) and plot it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -7,9 +8,8 @@ scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target sheetflow
 
-out=runs/default
-./build/sheetflow run --output "$out" --overwrite
-/usr/bin/python3 tools/plot_run.py "$out"
+out=runs/quick
+./build/sheetflow sheet-flow examples/king1991/quick.toml --output "$out" --overwrite
 echo
-echo "results: $(pwd)/$out/  (case.resolved.toml, timeseries.csv, final_state.csv, summary.json)"
-echo "plots:   $(pwd)/$out/timeseries.png  $(pwd)/$out/bed.png"
+echo "results: $(pwd)/$out/  (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, case.resolved.toml)"
+echo "plots:   $(pwd)/$out/flux.png  $(pwd)/$out/profiles.png"
