@@ -104,6 +104,40 @@ TEST(SheetFlowCommand, WritesFluxCyclesProfilesAndASummaryThatTheReportTurnsInto
     EXPECT_TRUE(fs::is_regular_file(tmp.path() / "report" / f)) << f;
 }
 
+TEST(SheetFlowCommand, ARunStoppedWithACheckpointAndContinuedWritesExactlyTheUninterruptedRunsFiles) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", tiny_sheet_flow(0.1, "out"));
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o whole").exit_code, 0);
+  // Stopped in the settling, then in the scored period, then run to the end.
+  for (const char* stop : {" --stop-at-s 0.01", " --stop-at-s 0.17", ""}) {
+    const RunResult r = sheetflow_in(tmp.path(), std::string("sheet-flow -q --no-plot case.toml -o parts") + stop);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    if (*stop) {
+      EXPECT_NE(r.out.find("checkpoint"), std::string::npos) << r.out;
+      EXPECT_TRUE(fs::exists(tmp.path() / "parts" / "checkpoint.bin"));
+      EXPECT_FALSE(fs::exists(tmp.path() / "parts" / "flux.csv")) << "no result before the run is complete";
+    }
+  }
+  for (const char* f : {"flux.csv", "cycles.csv", "profiles.csv", "final_state.csv"})
+    EXPECT_EQ(read_text(tmp.path() / "parts" / f), read_text(tmp.path() / "whole" / f)) << f;
+  EXPECT_FALSE(fs::exists(tmp.path() / "parts" / "checkpoint.bin")) << "a complete run leaves no checkpoint";
+}
+
+TEST(SheetFlowCommand, ACorruptCheckpointIsRefusedNamingIt) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", tiny_sheet_flow(0.0, "out"));
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml --stop-at-s 0.05").exit_code, 0);
+  const fs::path ck = tmp.path() / "out" / "checkpoint.bin";
+  const std::string bytes = read_text(ck);
+  write_text(ck, bytes.substr(0, bytes.size() / 2));
+  const RunResult r = sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("checkpoint.bin"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated or corrupt"), std::string::npos) << r.err;
+  // --overwrite starts again from the beginning.
+  EXPECT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot --overwrite case.toml").exit_code, 0);
+}
+
 TEST(SheetFlowCommand, ACaseWithoutASheetFlowTableIsRefused) {
   TempFolder tmp;
   write_text(tmp.path() / "case.toml", "[fluid]\n");

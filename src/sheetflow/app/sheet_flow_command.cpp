@@ -4,11 +4,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <optional>
 
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/io/sheet_flow_writer.hpp"
 #include "sheetflow/io/state_file.hpp"
 #include "sheetflow/protocols/sheet_flow.hpp"
@@ -21,6 +25,8 @@ namespace {
 struct Args {
   std::string case_file, output;
   bool overwrite = false, quiet = false, no_plot = false;
+  double stop_at_s = 0.0;
+  double checkpoint_minutes = 10.0;
 };
 
 std::string shape_name(const CaseSpec& spec) {
@@ -62,16 +68,48 @@ int run(const Args& a) {
                  "then %zu periods of %.4g s (first %zu not scored)\n",
                  spec.title.c_str(), mobile, shape_name(spec).c_str(), fixed, spec.domain.bed_slope, setup.time_step.dt,
                  setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods);
-  SheetFlowWriter writer(dir.string());
+  // A checkpoint left by an interrupted run of this case (the folder holds this case: prepare_run_folder
+  // checked it) is continued; --overwrite starts again.
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  if (a.overwrite) fs::remove(checkpoint);
+  std::optional<SheetFlowState> resume;
+  std::unique_ptr<SheetFlowWriter> writer;
+  if (fs::exists(checkpoint)) {
+    BinaryIn blob(read_checkpoint(checkpoint.string(), *sim), checkpoint.string());
+    std::string state, sizes;
+    blob.get(state);
+    blob.get(sizes);
+    resume = SheetFlowState::decode(state);
+    writer = std::make_unique<SheetFlowWriter>(dir.string(), sizes);
+    if (!a.quiet)
+      std::fprintf(stderr, "  continuing from %s at t = %.4g s\n", checkpoint.c_str(), sim->world().time);
+  } else {
+    writer = std::make_unique<SheetFlowWriter>(dir.string());
+  }
+  SheetFlowControl control;
+  control.resume = resume ? &*resume : nullptr;
+  control.stop_at_s = a.stop_at_s;
+  control.checkpoint_every_s = 60.0 * a.checkpoint_minutes;
+  control.checkpoint = [&](const SheetFlowState& st) {
+    BinaryOut blob;
+    blob.put(st.encode());
+    blob.put(writer->sizes());
+    write_checkpoint(checkpoint.string(), *sim, blob.bytes());
+  };
   Progress progress("sheet-flow", total_s, a.quiet);
   SheetFlowResult r;
   try {
-    r = run_sheet_flow(*sim, s, writer, &progress);
+    r = run_sheet_flow(*sim, s, *writer, &progress, control);
   } catch (...) {
     write_state_file((dir / "failed_state.csv").string(), sim->world());
     throw;
   }
-  writer.finish();
+  if (!r.finished) {
+    std::cout << "stopped at t = " << sim->world().time << " s with a checkpoint (" << checkpoint.string()
+              << "); run the same command again to continue\n";
+    return 0;
+  }
+  writer->finish();
   write_state_file((dir / "final_state.csv").string(), sim->world());
   SheetFlowSummary sum;
   sum.title = spec.title;
@@ -82,15 +120,16 @@ int run(const Args& a) {
   sum.mobile_bodies = mobile;
   sum.fixed_bodies = fixed;
   sum.dt_s = setup.time_step.dt;
-  sum.steps = r.steps;
+  sum.steps = sim->world().step;
   sum.wall_seconds = r.wall_seconds;
   write_text_atomically(dir / "summary.json", sheet_flow_summary_json(sum, r.cycles));
+  fs::remove(checkpoint);  // the run is complete
   if (!a.quiet) {
     for (const auto& c : r.cycles)
       if (c.scored && c.part != "period")
         std::fprintf(stderr, "  period %zu %-11s Q = %.4g m^2 (peak q %.4g m^2/s)\n", c.period, c.part.c_str(),
                      c.transport_m2, c.peak_rate_m2_per_s);
-    std::fprintf(stderr, "done: %llu steps in %s\n", static_cast<unsigned long long>(r.steps),
+    std::fprintf(stderr, "done: %llu steps in %s (this invocation)\n", static_cast<unsigned long long>(r.steps),
                  format_duration(r.wall_seconds).c_str());
   }
   if (!a.no_plot) run_plot_script("plot_sheet_flow.py", dir);
@@ -111,6 +150,12 @@ void add_sheet_flow_command(CLI::App& cli) {
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different case");
   sub->add_flag("--no-plot", args->no_plot, "Do not draw flux.png and profiles.png");
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
+  sub->add_option("--stop-at-s", args->stop_at_s,
+                  "Stop after this much simulated time (s, from the run's start) with a checkpoint; rerun to continue")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--checkpoint-minutes", args->checkpoint_minutes,
+                  "Wall-clock minutes between checkpoints (checkpoint.bin; a rerun continues from it)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args]() {
     if (run(*args) != 0) throw CLI::RuntimeError(1);
   });

@@ -30,6 +30,7 @@ class NeighbourList {
 
  private:
   bool needs_rebuild(const World& world) const;
+  friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
   CellList cells_;
   double skin_ = 0.0;

@@ -49,6 +49,7 @@ class FluidCoupling {
   double force_on_fixed_bodies_N() const { return fixed_force_x_; }
 
  private:
+  friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
   FluidColumn column_;
   FreeStream free_stream_;
   CouplingSettings s_;

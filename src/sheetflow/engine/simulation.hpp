@@ -55,6 +55,7 @@ class Simulation {
   void refresh_forces();
 
  private:
+  friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
   // step_dt: the step the forces end (dt; 0 when only re-evaluating: springs and fluid do not advance);
   // t_s: the time the forces are for.
   void compute_forces(double step_dt, double t_s);

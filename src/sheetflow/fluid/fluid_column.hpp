@@ -72,6 +72,7 @@ class FluidColumn {
  private:
   // Face j's ∂u/∂z (1/s) and fluid fraction ε_j from the current state; ν_t on the faces into `nu_t`
   // (length slabs() + 1, no allocation).
+  friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
   double face_gradient_per_s(std::size_t j) const;
   double face_fluid_fraction(std::size_t j) const;
   void eddy_viscosity_into(std::span<double> nu_t) const;

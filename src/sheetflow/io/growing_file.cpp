@@ -17,6 +17,34 @@ GrowingFile::GrowingFile(std::string path, const std::string& header)
   flush();
 }
 
+GrowingFile::GrowingFile(std::string path, Resume resume) : path_(std::move(path)), partial_(path_ + ".partial") {
+  file_ = std::fopen(partial_.c_str(), "r+b");
+  if (!file_)
+    throw std::runtime_error("cannot continue " + partial_ + ": " + std::strerror(errno) +
+                             " (the checkpoint's output was removed; rerun with --overwrite)");
+  std::fseek(file_, 0, SEEK_END);
+  const long have = std::ftell(file_);
+  if (have < 0 || static_cast<std::uint64_t>(have) < resume.keep_bytes) {
+    std::fclose(file_);
+    file_ = nullptr;
+    throw std::runtime_error("cannot continue " + partial_ + ": it is shorter than at the checkpoint; rerun with --overwrite");
+  }
+  if (::ftruncate(::fileno(file_), static_cast<off_t>(resume.keep_bytes)) != 0 ||
+      std::fseek(file_, static_cast<long>(resume.keep_bytes), SEEK_SET) != 0) {
+    const std::string err = std::strerror(errno);
+    std::fclose(file_);
+    file_ = nullptr;
+    throw std::runtime_error("cannot continue " + partial_ + ": " + err);
+  }
+}
+
+std::uint64_t GrowingFile::size() {
+  flush();
+  const long at = file_ ? std::ftell(file_) : -1;
+  if (at < 0) throw std::runtime_error("cannot tell the size of " + partial_);
+  return static_cast<std::uint64_t>(at);
+}
+
 GrowingFile::~GrowingFile() {
   if (file_) std::fclose(file_);
 }

@@ -3,6 +3,7 @@
 // leaves the `.partial` (every row but perhaps the last, torn) and never a half-written `<path>`.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -12,12 +13,19 @@ class GrowingFile {
  public:
   // Creates `<path>.partial` with `header` (a line without its newline). Throws std::runtime_error naming it.
   GrowingFile(std::string path, const std::string& header);
+  // Continues an unfinished `<path>.partial`, cut back to its first `keep_bytes` (the size recorded with a
+  // checkpoint). Throws std::runtime_error if it is missing or shorter.
+  struct Resume {
+    std::uint64_t keep_bytes = 0;
+  };
+  GrowingFile(std::string path, Resume resume);
   ~GrowingFile();  // an unfinished file stays `.partial`
   GrowingFile(const GrowingFile&) = delete;
   GrowingFile& operator=(const GrowingFile&) = delete;
 
   void append(const std::string& text);  // buffered; pushed to the OS at every flush()
   void flush();
+  std::uint64_t size();  // bytes written so far (flushes)
   void finish();  // fsync, close and rename to the final path; later calls do nothing
   const std::string& path() const { return path_; }
   bool finished() const { return file_ == nullptr; }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sheetflow/engine/simulation.hpp"
+#include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/json_text.hpp"
 #include "sheetflow/protocols/bed_measures.hpp"
 
@@ -19,6 +20,26 @@ SheetFlowWriter::SheetFlowWriter(const std::string& dir)
       profiles_(dir + "/profiles.csv",
                 "period,phase,time_s,free_stream_m_per_s,slab,z_m,fluid_velocity_m_per_s,concentration,"
                 "concentration_uncapped,eddy_viscosity_m2_per_s,grain_velocity_m_per_s") {}
+
+namespace {
+
+std::uint64_t saved_size(BinaryIn& in) { return in.get<std::uint64_t>(); }
+
+}  // namespace
+
+SheetFlowWriter::SheetFlowWriter(const std::string& dir, const std::string& saved)
+    : SheetFlowWriter(dir, BinaryIn(saved, "output sizes in the checkpoint")) {}
+
+SheetFlowWriter::SheetFlowWriter(const std::string& dir, BinaryIn in)
+    : flux_(dir + "/flux.csv", GrowingFile::Resume{saved_size(in)}),
+      cycles_(dir + "/cycles.csv", GrowingFile::Resume{saved_size(in)}),
+      profiles_(dir + "/profiles.csv", GrowingFile::Resume{saved_size(in)}) {}
+
+std::string SheetFlowWriter::sizes() {
+  BinaryOut o;
+  o.put(flux_.size()), o.put(cycles_.size()), o.put(profiles_.size());
+  return o.bytes();
+}
 
 void SheetFlowWriter::flux(const Simulation& sim, const FluxSample& f) {
   const auto u = sim.fluid()->column().velocity();

@@ -13,12 +13,16 @@ namespace sheetflow {
 class SheetFlowWriter : public SheetFlowSink {
  public:
   explicit SheetFlowWriter(const std::string& run_dir);
+  // Continues the files of an interrupted run, cut back to the sizes saved with its checkpoint.
+  SheetFlowWriter(const std::string& run_dir, const std::string& saved_sizes);
+  std::string sizes();  // the files' sizes now, for a checkpoint
   void flux(const Simulation& sim, const FluxSample& f) override;
   void profile(const Simulation& sim, std::size_t period, double phase_in_period) override;
   void cycle(const CycleRecord& c) override;
   void finish();  // renames the files into place
 
  private:
+  SheetFlowWriter(const std::string& run_dir, class BinaryIn in);
   GrowingFile flux_, cycles_, profiles_;
 };
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,17 +52,39 @@ class SheetFlowSink {
   virtual void cycle(const CycleRecord& record) = 0;
 };
 
+// The protocol's own progress: with a checkpoint of the Simulation, all a run needs to continue exactly.
+struct SheetFlowState {
+  std::uint64_t step = 0;          // steps done since the run began (settling included)
+  std::uint64_t half_index = 0, next_profile = 0;
+  double q_prev = 0.0;             // q after the last step, for the trapezoid rule
+  CycleRecord half, period;        // the half cycle and period in progress
+  std::vector<CycleRecord> cycles; // finished ones
+  std::string encode() const;
+  static SheetFlowState decode(const std::string& bytes);  // throws std::runtime_error if corrupt
+};
+
+// Stopping early and checkpointing. `checkpoint` is called (at an output time) every checkpoint_every_s of
+// wall-clock time and when the run stops at stop_at_s of simulated time since it began.
+struct SheetFlowControl {
+  const SheetFlowState* resume = nullptr;  // continue from this state (the Simulation restored with it)
+  double stop_at_s = 0.0;                  // 0: run to the end
+  double checkpoint_every_s = 0.0;         // wall-clock seconds; 0: never (but still at a stop)
+  std::function<void(const SheetFlowState&)> checkpoint;
+};
+
 struct SheetFlowResult {
   std::vector<CycleRecord> cycles;
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;         // done by this call
   double wall_seconds = 0.0;
   double forcing_start_s = 0.0;
+  bool finished = false;           // false: stopped at stop_at_s
 };
 
 // Runs settle_s in still water, then `periods` wave periods. q is integrated every step (trapezoid rule);
 // flux samples go to the sink every output interval, profiles at profile_phases phases of every scored
 // period, cycle records as each half cycle and period ends. Throws std::runtime_error if the state turns
 // non-finite (naming the body) or if a grain leaves through the floor.
-SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, SheetFlowSink& sink, Progress* progress);
+SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, SheetFlowSink& sink, Progress* progress,
+                               const SheetFlowControl& control = {});
 
 }  // namespace sheetflow
