@@ -2,6 +2,7 @@
 // the fluid outputs beside the usual ones.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -121,6 +122,24 @@ TEST(SheetFlowCommand, ARunStoppedWithACheckpointAndContinuedWritesExactlyTheUni
   for (const char* f : {"flux.csv", "cycles.csv", "profiles.csv", "final_state.csv"})
     EXPECT_EQ(read_text(tmp.path() / "parts" / f), read_text(tmp.path() / "whole" / f)) << f;
   EXPECT_FALSE(fs::exists(tmp.path() / "parts" / "checkpoint.bin")) << "a complete run leaves no checkpoint";
+}
+
+TEST(SheetFlowCommand, ATerminatedRunCheckpointsAndContinuesExactly) {
+  TempFolder tmp;
+  std::string text = tiny_sheet_flow(0.05, "out");
+  text.replace(text.find("periods = 2"), 11, "periods = 6");  // long enough to be running at the signal
+  write_text(tmp.path() / "case.toml", text);
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o whole").exit_code, 0);
+  const std::string cmd = "cd '" + tmp.path().string() + "' && { '" + std::string(SHEETFLOW_BINARY) + "'" +
+                          " sheet-flow -q --no-plot case.toml -o parts >out.txt 2>err.txt & pid=$!; sleep 2; "
+                          "kill -TERM $pid; wait $pid; echo $? >code.txt; }";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  if (!fs::exists(tmp.path() / "parts" / "checkpoint.bin")) GTEST_SKIP() << "the run ended before the signal";
+  EXPECT_EQ(read_text(tmp.path() / "code.txt"), "143\n") << read_text(tmp.path() / "err.txt");
+  EXPECT_NE(read_text(tmp.path() / "err.txt").find("stopped by signal 15"), std::string::npos);
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o parts").exit_code, 0);
+  for (const char* f : {"flux.csv", "cycles.csv", "profiles.csv", "final_state.csv"})
+    EXPECT_EQ(read_text(tmp.path() / "parts" / f), read_text(tmp.path() / "whole" / f)) << f;
 }
 
 TEST(SheetFlowCommand, ACorruptCheckpointIsRefusedNamingIt) {

@@ -1,6 +1,7 @@
 // `sheetflow sheet-flow CASE.toml`: a bed under wave periods, its transport per half cycle (SPEC §7).
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +22,10 @@
 namespace sheetflow::app {
 
 namespace {
+
+// Set by SIGINT / SIGTERM: the run stops at its next output time with a checkpoint.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void request_stop(int signal) { g_stop_signal = signal; }
 
 struct Args {
   std::string case_file, output;
@@ -90,6 +95,9 @@ int run(const Args& a) {
   control.resume = resume ? &*resume : nullptr;
   control.stop_at_s = a.stop_at_s;
   control.checkpoint_every_s = 60.0 * a.checkpoint_minutes;
+  control.stop_requested = []() { return g_stop_signal != 0; };
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
   control.checkpoint = [&](const SheetFlowState& st) {
     BinaryOut blob;
     blob.put(st.encode());
@@ -104,10 +112,13 @@ int run(const Args& a) {
     write_state_file((dir / "failed_state.csv").string(), sim->world());
     throw;
   }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (!r.finished) {
+    if (g_stop_signal) std::cerr << "sheetflow: stopped by signal " << g_stop_signal << "\n";
     std::cout << "stopped at t = " << sim->world().time << " s with a checkpoint (" << checkpoint.string()
               << "); run the same command again to continue\n";
-    return 0;
+    return g_stop_signal ? 128 + g_stop_signal : 0;  // a stop asked for by --stop-at-s is a success
   }
   writer->finish();
   write_state_file((dir / "final_state.csv").string(), sim->world());
@@ -157,7 +168,7 @@ void add_sheet_flow_command(CLI::App& cli) {
                   "Wall-clock minutes between checkpoints (checkpoint.bin; a rerun continues from it)")
       ->check(CLI::PositiveNumber);
   sub->callback([args]() {
-    if (run(*args) != 0) throw CLI::RuntimeError(1);
+    if (const int code = run(*args); code != 0) throw CLI::RuntimeError(code);
   });
 }
 

@@ -121,7 +121,8 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
   r.forcing_start_s = forcing_start;
   const std::uint64_t first_step = st.step;
   const std::size_t phases = s.profile_phases;
-  while (st.step < stop_step) {
+  bool stopped = false;
+  while (st.step < stop_step && !stopped) {
     sim.step();
     const std::uint64_t done = ++st.step;
     const bool forcing = done > settle_steps;
@@ -160,8 +161,9 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
         open(st.half, h / 2, h % 2 == 0 ? "first_half" : "second_half", sim.world().time);
       }
     }
-    const bool stopping = done == stop_step && stop_step < total_steps;
     const bool output = done % every == 0 || done == total_steps;
+    const bool stopping = (done == stop_step && stop_step < total_steps) ||
+                          (output && done < total_steps && control.stop_requested && control.stop_requested());
     if (output) {
       check_state(sim);
       sample();
@@ -175,6 +177,7 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
       control.checkpoint(st);
       last_checkpoint = now;
     }
+    stopped = stopping;
   }
   if (progress) progress->finish(sim.world().time - t0, st.step);
   r.finished = st.step == total_steps;

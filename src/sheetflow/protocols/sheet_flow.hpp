@@ -70,6 +70,8 @@ struct SheetFlowControl {
   double stop_at_s = 0.0;                  // 0: run to the end
   double checkpoint_every_s = 0.0;         // wall-clock seconds; 0: never (but still at a stop)
   std::function<void(const SheetFlowState&)> checkpoint;
+  // Polled at every output time: true stops the run there with a checkpoint (SIGINT, SIGTERM).
+  std::function<bool()> stop_requested;
 };
 
 struct SheetFlowResult {
