@@ -23,7 +23,7 @@ class BinaryOut {
   void put(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put(static_cast<std::uint64_t>(v.size()));
-    bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    if (!v.empty()) bytes_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void put(const std::string& s) {
     put(static_cast<std::uint64_t>(s.size()));
@@ -52,7 +52,7 @@ class BinaryIn {
     get(n);
     if (n > (bytes_.size() - at_) / sizeof(T)) fail();
     v.resize(n);
-    std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
+    if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n * sizeof(T));
     at_ += n * sizeof(T);
   }
   void get(std::string& s) {
