@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from sheetflow_csv import read_csv  # noqa: E402
+from sheetflow_csv import read_csv, save_figure  # noqa: E402
 
 TAN_PHI = 0.63
 
@@ -59,9 +59,7 @@ def figure4(runs, out):
     ax.grid(alpha=0.3)
     ax.legend(frameon=False)
     ax.set_title("net transport per half cycle against bed slope (paper figure 4)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "figure4.png"), dpi=150)
-    plt.close(fig)
+    save_figure(fig, os.path.join(out, "figure4.png"))
 
 
 def figure5(runs, out, bins=50):
@@ -93,9 +91,7 @@ def figure5(runs, out, bins=50):
     ax.grid(alpha=0.3)
     ax.legend(frameon=False)
     ax.set_title("phase-averaged transport rate, flat bed (paper figure 5)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "figure5.png"), dpi=150)
-    plt.close(fig)
+    save_figure(fig, os.path.join(out, "figure5.png"))
 
 
 def main():

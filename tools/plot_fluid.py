@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from sheetflow_csv import read_csv  # noqa: E402
+from sheetflow_csv import read_csv, save_figure  # noqa: E402
 
 
 
@@ -54,12 +54,7 @@ def plot_fluid(run):
     ax[1, 0].legend(frameon=False, fontsize=7)
     for a in ax.flat:
         a.grid(alpha=0.3)
-    fig.suptitle(os.path.basename(os.path.normpath(run)) + ": fluid")
-    fig.tight_layout()
-    out = os.path.join(run, "fluid.png")
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
-    return out
+    return save_figure(fig, os.path.join(run, "fluid.png"), 130, title=os.path.basename(os.path.normpath(run)) + ": fluid")
 
 
 def main():

@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from sheetflow_csv import read_csv  # noqa: E402
+from sheetflow_csv import read_csv, save_figure  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
@@ -60,12 +60,7 @@ def plot_timeseries(run, ts):
     ax[2].set_xlabel("time (s)")
     for a in ax:
         a.grid(alpha=0.3)
-    fig.suptitle(os.path.basename(os.path.normpath(run)))
-    fig.tight_layout()
-    out = os.path.join(run, "timeseries.png")
-    fig.savefig(out, dpi=150)
-    plt.close(fig)
-    return out
+    return save_figure(fig, os.path.join(run, "timeseries.png"), 150, title=os.path.basename(os.path.normpath(run)))
 
 
 def plot_bed(run, state):
@@ -88,11 +83,7 @@ def plot_bed(run, state):
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
     ax.set_title("final state: vertical cut at mid-span (grey: fixed balls)")
-    fig.tight_layout()
-    out = os.path.join(run, "bed.png")
-    fig.savefig(out, dpi=150)
-    plt.close(fig)
-    return out
+    return save_figure(fig, os.path.join(run, "bed.png"), 150)
 
 
 def main():

@@ -12,7 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from sheetflow_csv import read_csv  # noqa: E402
+from sheetflow_csv import read_csv, save_figure  # noqa: E402
 
 
 
@@ -58,12 +58,7 @@ def plot_flux(run):
     ax[2].legend(frameon=False, markerscale=8)
     for a in ax:
         a.grid(alpha=0.3)
-    fig.suptitle(os.path.basename(os.path.normpath(run)))
-    fig.tight_layout()
-    out = os.path.join(run, "flux.png")
-    fig.savefig(out, dpi=140)
-    plt.close(fig)
-    return out
+    return save_figure(fig, os.path.join(run, "flux.png"), 140, title=os.path.basename(os.path.normpath(run)))
 
 
 def plot_profiles(run):
@@ -86,12 +81,7 @@ def plot_profiles(run):
     ax[0].legend(frameon=False, fontsize=7)
     for a in ax:
         a.grid(alpha=0.3)
-    fig.suptitle(os.path.basename(os.path.normpath(run)) + ": profiles averaged over the scored periods")
-    fig.tight_layout()
-    out = os.path.join(run, "profiles.png")
-    fig.savefig(out, dpi=130)
-    plt.close(fig)
-    return out
+    return save_figure(fig, os.path.join(run, "profiles.png"), 130, title=os.path.basename(os.path.normpath(run)) + ": profiles averaged over the scored periods")
 
 
 def main():

@@ -1,4 +1,5 @@
-"""Reading sheetflow's CSV outputs in the plotting tools: one header row, '#' lines are metadata."""
+"""Helpers of the plotting tools: reading sheetflow's CSV outputs (one header row, '#' lines are metadata) and
+saving figures."""
 import numpy as np
 
 
@@ -9,3 +10,15 @@ def read_csv(path, text_columns=False):
     if text_columns:
         return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True, dtype=None, encoding=None))
     return np.atleast_1d(np.genfromtxt(lines, delimiter=",", names=True))
+
+
+def save_figure(fig, path, dpi=150, title=None):
+    """Titles (optionally), lays out, writes and closes a figure; returns its path."""
+    import matplotlib.pyplot as plt
+
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
