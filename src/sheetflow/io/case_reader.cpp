@@ -15,6 +15,14 @@ namespace sheetflow {
 
 namespace {
 
+// An optional whole number in [lo, hi] (a count), or `fallback` when the key is absent.
+std::size_t count_in(TomlTableReader& t, const std::string& key, std::int64_t lo, std::int64_t hi, std::size_t fallback) {
+  const auto n = t.integer(key);
+  if (!n) return fallback;
+  t.require(*n >= lo && *n <= hi, key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+  return static_cast<std::size_t>(*n);
+}
+
 // Absolute, so that the resolved case names the same file from any working directory (and reads back equal).
 std::string resolve_path(const std::string& p, const std::string& base_dir) {
   if (p.empty()) return p;
@@ -195,10 +203,7 @@ void read_free_stream(TomlTableReader& t, FreeStreamSpec& f, const std::string& 
 
 void read_fluid(TomlTableReader& t, FluidSpec& f, const std::string& base_dir) {
   auto& c = f.column;
-  if (const auto n = t.integer("slabs")) {
-    t.require(*n >= 1 && *n <= 1000000, "slabs", "must be between 1 and 1000000");
-    c.slabs = static_cast<std::size_t>(*n);
-  }
+  c.slabs = count_in(t, "slabs", 1, 1000000, c.slabs);
   c.slab_thickness_m = t.number("slab_thickness_m", c.slab_thickness_m);
   c.density_kg_per_m3 = t.number("density_kg_per_m3", c.density_kg_per_m3);
   c.kinematic_viscosity_m2_per_s = t.number("kinematic_viscosity_m2_per_s", c.kinematic_viscosity_m2_per_s);
@@ -230,20 +235,14 @@ void read_fluid(TomlTableReader& t, FluidSpec& f, const std::string& base_dir) {
 void read_sheet_flow(TomlTableReader& t, CaseSpec& c) {
   SheetFlowSpec f;
   f.settle_s = t.number("settle_s", f.settle_s);
-  if (const auto n = t.integer("periods")) {
-    t.require(*n >= 1 && *n <= 100000, "periods", "must be between 1 and 100000");
-    f.periods = static_cast<std::size_t>(*n);
-  }
+  f.periods = count_in(t, "periods", 1, 100000, f.periods);
   if (const auto n = t.integer("discarded_periods")) {
     t.require(*n >= 0 && static_cast<std::size_t>(*n) < f.periods, "discarded_periods",
               "must be >= 0 and leave at least one scored period (below periods)");
     f.discarded_periods = static_cast<std::size_t>(*n);
   }
   t.require(f.discarded_periods < f.periods, "periods", "must exceed discarded_periods (at least one period is scored)");
-  if (const auto n = t.integer("profile_phases")) {
-    t.require(*n >= 0 && *n <= 1000, "profile_phases", "must be between 0 and 1000");
-    f.profile_phases = static_cast<std::size_t>(*n);
-  }
+  f.profile_phases = count_in(t, "profile_phases", 0, 1000, f.profile_phases);
   f.bin_m = t.number("bin_m", f.bin_m);
   f.sheet_concentration = t.number("sheet_concentration", f.sheet_concentration);
   f.bed_concentration = t.number("bed_concentration", f.bed_concentration);
@@ -265,10 +264,7 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   for (const double g : a.gamma2_rad)
     t.require(g >= 0.0 && g <= std::numbers::pi + 1e-9, "gamma2", "every angle must be in [0, pi]");
   for (const double r : a.r2_over_r1) t.require(r > 0.0 && r <= 1.0, "r2_over_r1", "every ratio must be in (0, 1]");
-  if (const auto n = t.integer("repeats")) {
-    t.require(*n >= 1 && *n <= 10000, "repeats", "must be between 1 and 10000");
-    a.repeats = static_cast<std::size_t>(*n);
-  }
+  a.repeats = count_in(t, "repeats", 1, 10000, a.repeats);
   a.settle_s = t.number("settle_s", a.settle_s);
   a.step_deg = t.number("step_deg", a.step_deg);
   a.hold_s = t.number("hold_s", a.hold_s);
