@@ -18,12 +18,20 @@ inline double drag_coefficient(double reynolds, double c) {
 
 // β (kg/s) in F_drag = β (u − u_s), from ½ ρ C_D* A |w| w with A = π d_n²/4, Re = |w| d_n / ν. Written as
 // ½ ρ A c* (24 ν/d_n + 4 √(ν |w| / d_n) + 0.4 |w|) so that it stays finite as the slip speed |w| → 0.
-inline double drag_factor(double slip_speed_m_per_s, double d_n_m, double c, double rho_kg_per_m3,
-                          double nu_m2_per_s) {
+// `correction` is c* of the grain's slab (computed once per slab).
+inline double drag_factor_with_correction(double slip_speed_m_per_s, double d_n_m, double correction,
+                                          double rho_kg_per_m3, double nu_m2_per_s) {
   const double area = 0.25 * std::numbers::pi * d_n_m * d_n_m;
   const double per_speed = 24.0 * nu_m2_per_s / d_n_m + 4.0 * std::sqrt(nu_m2_per_s * slip_speed_m_per_s / d_n_m) +
                            0.4 * slip_speed_m_per_s;
-  return 0.5 * rho_kg_per_m3 * area * concentration_correction(c) * per_speed;
+  return 0.5 * rho_kg_per_m3 * area * correction * per_speed;
+}
+
+// The same at slab concentration c.
+inline double drag_factor(double slip_speed_m_per_s, double d_n_m, double c, double rho_kg_per_m3,
+                          double nu_m2_per_s) {
+  return drag_factor_with_correction(slip_speed_m_per_s, d_n_m, concentration_correction(c), rho_kg_per_m3,
+                                     nu_m2_per_s);
 }
 
 }  // namespace sheetflow

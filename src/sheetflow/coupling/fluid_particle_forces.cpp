@@ -21,6 +21,7 @@ FluidCoupling::FluidCoupling(FluidColumn column, FreeStream free_stream, const C
   raw_c_.assign(n, 0.0);
   source_.assign(n, 0.0);
   inertia_.assign(n, 0.0);
+  correction_.assign(n, 1.0);
   drag_.assign(n, 0.0);
   dudt_.assign(n, 0.0);
   previous_u_.assign(n, 0.0);
@@ -43,7 +44,10 @@ void FluidCoupling::exchange(World& w, double t, double dt) {
   const double dz = column_.dz();
   slab_concentration(w, dz, s_.rule, raw_c_);
   auto c = column_.concentration();
-  for (std::size_t k = 0; k < n; ++k) c[k] = std::min(raw_c_[k], s_.concentration_cap);
+  for (std::size_t k = 0; k < n; ++k) {
+    c[k] = std::min(raw_c_[k], s_.concentration_cap);
+    correction_[k] = concentration_correction(c[k]);
+  }
 
   const double rho = column_.settings().density_kg_per_m3;
   const double nu = column_.settings().kinematic_viscosity_m2_per_s;
@@ -64,7 +68,7 @@ void FluidCoupling::exchange(World& w, double t, double dt) {
   for (std::size_t i = 0; i < b.size(); ++i) {
     const std::size_t k = slab_of(b.position[i].z, dz, n);
     const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-    const double beta = drag_factor(norm(slip), d_n_[i], c[k], rho, nu);
+    const double beta = drag_factor_with_correction(norm(slip), d_n_[i], correction_[k], rho, nu);
     const double alpha = rho * b.volume[i] * cm;
     slab_[i] = k;
     beta_[i] = beta;

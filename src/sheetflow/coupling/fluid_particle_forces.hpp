@@ -54,6 +54,7 @@ class FluidCoupling {
   FreeStream free_stream_;
   CouplingSettings s_;
   std::vector<double> raw_c_, source_, inertia_, drag_, dudt_, previous_u_;
+  std::vector<double> correction_;  // c* of each slab in this exchange
   std::vector<double> d_n_;    // volume-equivalent diameter of each body, m
   std::vector<double> beta_;   // drag factor β of each body in this exchange, kg/s
   std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
