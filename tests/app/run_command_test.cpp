@@ -258,6 +258,22 @@ TEST(RunCommand, RerunIntoAFolderHoldingADifferentCaseIsRefusedUnlessOverwrite) 
   EXPECT_NE(read_text(tmp.path() / "out" / "case.resolved.toml").find("seed = 4"), std::string::npos);
 }
 
+TEST(RunCommand, AFolderWhoseResolvedCaseLacksAKeyAddedSinceWithItsDefaultHoldsTheSameCase) {
+  TempFolder tmp;
+  write_text(tmp.path() / "a.toml", small_case("out", 0.01, 3));
+  ASSERT_EQ(sheetflow_in(tmp.path(), "run -q a.toml").exit_code, 0);
+  // An older version wrote no `bed_slope`; its default (0) is the value this case resolves to.
+  const std::string resolved = read_text(tmp.path() / "out" / "case.resolved.toml");
+  const std::string older = replace_literal(resolved, "bed_slope = 0.0\n", "");
+  ASSERT_NE(older, resolved);
+  write_text(tmp.path() / "out" / "case.resolved.toml", older);
+  const RunResult rerun = sheetflow_in(tmp.path(), "run -q a.toml");
+  EXPECT_EQ(rerun.exit_code, 0) << rerun.err;
+  // With the key at another value it is another case.
+  write_text(tmp.path() / "out" / "case.resolved.toml", replace_literal(resolved, "bed_slope = 0.0", "bed_slope = 0.1"));
+  EXPECT_NE(sheetflow_in(tmp.path(), "run -q a.toml").exit_code, 0);
+}
+
 TEST(RunCommand, BadCasesExitNonZeroNamingTheKeyOnStderr) {
   TempFolder tmp;
   const std::string good = small_case("out", 0.01);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sheetflow/io/atomic_file.hpp"
+#include "sheetflow/io/case_reader.hpp"
 
 namespace sheetflow::app {
 
@@ -18,6 +19,17 @@ std::string case_body(const std::string& text) {
   while (std::getline(in, line))
     if (line.rfind('#', 0) != 0) out += line + "\n";
   return out;
+}
+
+// Whether an earlier resolved case describes the same run. Read back through the current reader first, so
+// that a key added since (with its default) does not make an unfinished run of the same case "different".
+bool same_case(const std::string& previous, const std::string& resolved) {
+  if (case_body(previous) == case_body(resolved)) return true;
+  try {
+    return case_body(write_case_toml(read_case_text(previous, "case.resolved.toml"))) == case_body(resolved);
+  } catch (const std::exception&) {
+    return false;  // a key since removed or renamed: not provably the same case
+  }
 }
 
 }  // namespace
@@ -39,7 +51,7 @@ std::filesystem::path prepare_run_folder(const std::string& dir, const std::stri
     std::ifstream in(previous);
     std::ostringstream old;
     old << in.rdbuf();
-    if (case_body(old.str()) != case_body(resolved)) {
+    if (!same_case(old.str(), resolved)) {
       if (!overwrite)
         throw std::runtime_error("output folder " + dir +
                                  " already holds a run of a different case; choose another folder with --output, "
