@@ -315,5 +315,53 @@ TEST(RigidBodyIntegrator, SubRotationIsExactAndKeepsTheWorldAngularMomentum) {
   }
 }
 
+
+TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) {
+  // The turn uses a Taylor series below 0.05 rad (two tiers, split at 1e-3) and libm above: every tier,
+  // and both sides of each split, must give the rotation libm gives.
+  const Vec3 inv_inertia{1.0, 0.5, 0.25};
+  for (const double half_angle : {1e-9, 3e-6, 9.9e-4, 1.01e-3, 0.02, 0.0499, 0.0501, 0.3}) {
+    for (int k = 0; k < 3; ++k) {
+      Quat q = normalized(Quat{0.9, 0.1, -0.3, 0.2});
+      Vec3 l{0.4, -1.2, 2.0};
+      const double tau = 2.0 * half_angle / (l[k] * inv_inertia[k]);
+      Vec3 axis{};
+      axis[k] = 1.0;
+      const Quat expected = q * Quat{std::cos(half_angle), axis.x * std::sin(half_angle),
+                                     axis.y * std::sin(half_angle), axis.z * std::sin(half_angle)};
+      const double c = std::cos(2.0 * half_angle), s = std::sin(2.0 * half_angle);
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const double li = c * l[i] + s * l[j], lj = -s * l[i] + c * l[j];
+      rotate_about_principal_axis(q, l, inv_inertia, k, tau);
+      EXPECT_NEAR(q.w, expected.w, 4e-16) << half_angle;
+      EXPECT_NEAR(q.x, expected.x, 4e-16) << half_angle;
+      EXPECT_NEAR(q.y, expected.y, 4e-16) << half_angle;
+      EXPECT_NEAR(q.z, expected.z, 4e-16) << half_angle;
+      EXPECT_NEAR(l[i], li, 1e-15) << half_angle;
+      EXPECT_NEAR(l[j], lj, 1e-15) << half_angle;
+    }
+  }
+}
+
+TEST(RigidBodyIntegrator, AFreeSphereTurnsAboutItsAngularVelocityByOmegaTimesT) {
+  // Isotropic inertia: the exact free rotation, no splitting; the angular momentum stays put in both frames.
+  const Quat q0 = normalized(Quat{0.7, -0.2, 0.5, 0.1});
+  const Vec3 omega{300.0, -120.0, 450.0};  // rad/s, world frame
+  Simulation s = make_sim(lone_body_world(CompositeShape::sphere(0.5e-3), q0, omega), 1.0e-6);
+  const Vec3 l_body0 = s.world().bodies.angular_momentum[0];
+  const int steps = 20000;
+  s.run_steps(steps);
+  const double angle = norm(omega) * steps * 1.0e-6;
+  const Quat expected = axis_angle(omega / norm(omega), angle) * q0;
+  const Quat& q = s.world().bodies.orientation[0];
+  const double sign = q.w * expected.w >= 0.0 ? 1.0 : -1.0;
+  EXPECT_NEAR(q.w, sign * expected.w, 1e-12);
+  EXPECT_NEAR(q.x, sign * expected.x, 1e-12);
+  EXPECT_NEAR(q.y, sign * expected.y, 1e-12);
+  EXPECT_NEAR(q.z, sign * expected.z, 1e-12);
+  EXPECT_EQ(s.world().bodies.angular_momentum[0], l_body0);
+  EXPECT_LT(norm(s.world().bodies.angular_velocity[0] - omega), 1e-12 * norm(omega));
+}
+
 }  // namespace
 }  // namespace sheetflow

@@ -351,9 +351,16 @@ TEST(SceneBuilder, TimeStepIsContactDurationOfTheTwoLightestMobileBodiesOverStep
   EXPECT_DOUBLE_EQ(s.time_step.contact_duration, tc);
   EXPECT_DOUBLE_EQ(s.time_step.dt, tc / 25.0);
   EXPECT_DOUBLE_EQ(s.options.dt, tc / 25.0);
-  double r_min = 1.0;
-  for (const double r : w.balls.radius) r_min = std::min(r_min, r);
-  EXPECT_DOUBLE_EQ(s.options.skin, c.time.skin_fraction * 2.0 * r_min);
+  // The skin is a fraction of the mean diameter of the sphere of equal mass, over the grains only.
+  double sum_d = 0.0;
+  int grains = 0;
+  for (std::size_t i = 0; i < w.bodies.size(); ++i) {
+    if (w.bodies.frozen(i)) continue;
+    sum_d += std::cbrt(6.0 * w.bodies.mass[i] / (std::numbers::pi * c.material.density_kg_per_m3));
+    ++grains;
+  }
+  EXPECT_EQ(grains, 32);
+  EXPECT_NEAR(s.options.skin, c.time.skin_fraction * sum_d / grains, 1e-12 * s.options.skin);
 }
 
 TEST(SceneBuilder, ElasticContactDurationIsPiTimesRootOfReducedMassOverStiffness) {

@@ -61,10 +61,11 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
   const auto& first = list.first();
   const auto& second = list.second();
   auto& springs = list.springs();
+  const PeriodicImage image = w.box.image();
 
   for (std::size_t p = 0; p < first.size(); ++p) {
     const std::uint32_t i = first[p], j = second[p];
-    const Vec3 d = w.box.minimum_image(balls.position[j] - balls.position[i]);
+    const Vec3 d = image(balls.position[j] - balls.position[i]);
     const double ri = balls.radius[i], rj = balls.radius[j];
     const double dist2 = norm2(d), reach = ri + rj;
     if (dist2 >= reach * reach) {

@@ -20,8 +20,9 @@ bool NeighbourList::needs_rebuild(const World& w) const {
   const auto& p = w.balls.position;
   if (position_at_build_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
+  const PeriodicImage image = w.box.image();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (norm2(w.box.minimum_image(p[i] - position_at_build_[i])) > limit2) return true;
+    if (norm2(image(p[i] - position_at_build_[i])) > limit2) return true;
   }
   return false;
 }
@@ -41,6 +42,7 @@ void NeighbourList::rebuild(const World& w) {
   new_b_.clear();
 
   const auto& items = cells_.items();
+  const PeriodicImage image = w.box.image();
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t body_i = balls.body[i];
     const bool frozen_i = w.bodies.frozen(body_i);
@@ -61,7 +63,7 @@ void NeighbourList::rebuild(const World& w) {
             const std::uint32_t body_j = balls.body[j];
             if (body_j == body_i || (frozen_i && w.bodies.frozen(body_j))) continue;
             const double cut = balls.radius[i] + balls.radius[j] + skin_;
-            if (norm2(w.box.minimum_image(pos[j] - pos[i])) < cut * cut) candidates_.push_back(j);
+            if (norm2(image(pos[j] - pos[i])) < cut * cut) candidates_.push_back(j);
           }
         }
       }

@@ -16,19 +16,56 @@ void kick(Bodies& b, double h) {
   }
 }
 
-void rotate_about_principal_axis(Quat& q, Vec3& L, const Vec3& inv_inertia, int k, double tau) {
+namespace {
+
+// cos and sin of x. A DEM step turns a body by |x| << 0.05 rad; there a Taylor series is exact to round-off and
+// far cheaper than libm's sincos (the fallback above). Below 1e-3 the series to x^5 (sin) and x^6 (cos) drops
+// terms of relative size x^6/7! < 2e-22; below 0.05 the series to x^7 and x^8 drops x^8/9! < 1.1e-16.
+// Reciprocals are constants: a division by a literal is not turned into a product by the compiler.
+inline void small_angle_cos_sin(double x, double& c, double& s) {
+  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
+  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+  const double x2 = x * x;
+  if (std::abs(x) < 1e-3) {
+    s = x * (1.0 - x2 * i6 * (1.0 - x2 * i20));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30));
+  } else if (std::abs(x) < 0.05) {
+    s = x * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
+  } else {
+    c = std::cos(x);
+    s = std::sin(x);
+  }
+}
+
+// q * (ch + sh e_k): the quaternion product with a turn about body axis k, written out (half the products).
+template <int k>
+inline Quat times_axis_turn(const Quat& q, double ch, double sh) {
+  if constexpr (k == 0) return {q.w * ch - q.x * sh, q.x * ch + q.w * sh, q.y * ch + q.z * sh, q.z * ch - q.y * sh};
+  if constexpr (k == 1) return {q.w * ch - q.y * sh, q.x * ch - q.z * sh, q.y * ch + q.w * sh, q.z * ch + q.x * sh};
+  if constexpr (k == 2) return {q.w * ch - q.z * sh, q.x * ch + q.y * sh, q.y * ch - q.x * sh, q.z * ch + q.w * sh};
+}
+
+template <int k>
+inline void free_rotor_turn(Quat& q, Vec3& L, const Vec3& inv_inertia, double tau) {
   // The body turns by phi about its axis k; the world angular momentum is unchanged, so its body-frame
-  // components turn by -phi about the same axis. One sin/cos pair of phi/2 serves both (double-angle identities).
-  const double half = 0.5 * L[k] * inv_inertia[k] * tau;
-  const double ch = std::cos(half), sh = std::sin(half);
+  // components turn by -phi about the same axis. One cos/sin pair of phi/2 serves both (double-angle identities).
+  double ch, sh;
+  small_angle_cos_sin(0.5 * L[k] * inv_inertia[k] * tau, ch, sh);
   const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
-  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  constexpr int i = (k + 1) % 3, j = (k + 2) % 3;
   const double li = L[i], lj = L[j];
   L[i] = c * li + s * lj;
   L[j] = -s * li + c * lj;
-  Quat turn{ch, 0.0, 0.0, 0.0};
-  (k == 0 ? turn.x : k == 1 ? turn.y : turn.z) = sh;
-  q = q * turn;
+  q = times_axis_turn<k>(q, ch, sh);
+}
+
+}  // namespace
+
+void rotate_about_principal_axis(Quat& q, Vec3& L, const Vec3& inv_inertia, int k, double tau) {
+  if (k == 0) free_rotor_turn<0>(q, L, inv_inertia, tau);
+  else if (k == 1) free_rotor_turn<1>(q, L, inv_inertia, tau);
+  else free_rotor_turn<2>(q, L, inv_inertia, tau);
 }
 
 void drift(World& w, double dt) {
@@ -41,13 +78,27 @@ void drift(World& w, double dt) {
     Quat& q = b.orientation[i];
     Vec3& L = b.angular_momentum[i];
     const Vec3& inv_i = b.inv_inertia[i];
-    rotate_about_principal_axis(q, L, inv_i, 2, half);
-    rotate_about_principal_axis(q, L, inv_i, 1, half);
-    rotate_about_principal_axis(q, L, inv_i, 0, dt);
-    rotate_about_principal_axis(q, L, inv_i, 1, half);
-    rotate_about_principal_axis(q, L, inv_i, 2, half);
-    // Round-off drift of |q| is removed; the splitting itself keeps |q| = 1 exactly.
-    q = normalized(q);
+    if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
+      // Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in
+      // the body frame as well, so L_body is unchanged; no splitting is needed.
+      const double l = norm(L);
+      if (l > 0.0) {
+        double ch, sh;
+        small_angle_cos_sin(0.5 * l * inv_i.x * dt, ch, sh);
+        const double f = sh / l;
+        q = q * Quat{ch, L.x * f, L.y * f, L.z * f};
+      }
+    } else {
+      free_rotor_turn<2>(q, L, inv_i, half);
+      free_rotor_turn<1>(q, L, inv_i, half);
+      free_rotor_turn<0>(q, L, inv_i, dt);
+      free_rotor_turn<1>(q, L, inv_i, half);
+      free_rotor_turn<2>(q, L, inv_i, half);
+    }
+    // Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
+    // round-off, so one Newton step for 1/|q|, (3 - |q|^2)/2, normalises to O((|q|^2 - 1)^2) without sqrt or division.
+    const double f = 1.5 - 0.5 * (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    q = {q.w * f, q.x * f, q.y * f, q.z * f};
     update_derived_state(w, i);
   }
 }

@@ -84,7 +84,7 @@ struct TimeSpec {
   double duration_s = 0.1;
   std::optional<double> dt_s;     // default: contact duration / steps_per_contact
   double steps_per_contact = 20.0;
-  double skin_fraction = 0.2;     // Verlet skin as a fraction of the smallest ball diameter
+  double skin_fraction = 0.2;     // Verlet skin as a fraction of the mean volume-equivalent grain diameter
 };
 
 struct OutputSpec {

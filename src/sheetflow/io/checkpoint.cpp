@@ -45,6 +45,16 @@ struct CheckpointAccess {
       throw std::runtime_error("the checkpoint has a fluid but the case does not");
     }
   }
+  // The saved pair list was built with the skin of the program that wrote it. Rebuilding it with this
+  // program's skin keeps every pair in contact and its spring, and the forces do not depend on when the
+  // list was built (pairs stay sorted; pairs not touching contribute nothing), so the run continues exactly.
+  template <class S>
+  static void rebuild_pair_list(S& sim) {
+    if (!sim.has_balls()) return;
+    const std::uint64_t rebuilds = sim.list_.rebuilds_;
+    sim.list_.rebuild(sim.world_);
+    sim.list_.rebuilds_ = rebuilds;  // the count is of the run's own rebuilds
+  }
 };
 
 namespace {
@@ -100,6 +110,7 @@ std::string read_checkpoint(const std::string& path, Simulation& sim) {
   if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint of this version (" + kMagic + ")");
   Reader r{in, path};
   CheckpointAccess::simulation(r, sim);
+  CheckpointAccess::rebuild_pair_list(sim);
   const double forcing_start = in.get<double>();
   if (FluidCoupling* fluid = sim.fluid()) fluid->start_forcing_at(forcing_start);
   std::string protocol;

@@ -232,6 +232,20 @@ void check_initial_overlaps(const World& w) {
   }
 }
 
+// Mean volume-equivalent diameter (6V/pi)^(1/3) of the mobile bodies, m: the length the Verlet skin is a
+// fraction of. (The smallest ball would make the skin tiny in polydisperse composite beds and rebuild the
+// pair list every few tens of steps.)
+double mean_grain_diameter(const Bodies& b) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (b.frozen(i)) continue;
+    sum += std::cbrt(6.0 * b.volume[i] / std::numbers::pi);
+    ++n;
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
 }  // namespace
 
 FreeStream make_free_stream(const FreeStreamSpec& f) {
@@ -309,10 +323,8 @@ EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
   const auto& c = spec.material.contact;
   const double tc = contact_duration(c.normal_stiffness, c.restitution, s.lightest_pair_mass_kg);
   s.time_step = choose_time_step(tc, spec.time.steps_per_contact, spec.time.dt_s);
-  double r_min = w.balls.radius.empty() ? 0.0 : w.balls.radius[0];
-  for (const double r : w.balls.radius) r_min = std::min(r_min, r);
   s.options.dt = s.time_step.dt;
-  s.options.skin = spec.time.skin_fraction * 2.0 * r_min;
+  s.options.skin = spec.time.skin_fraction * mean_grain_diameter(w.bodies);
   s.options.contact = spec.contact;
   return s;
 }

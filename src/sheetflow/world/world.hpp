@@ -1,6 +1,7 @@
 // The simulation state as plain structure-of-arrays data: bodies, their balls, walls, box and gravity.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -8,6 +9,16 @@
 #include "sheetflow/math/vec3.hpp"
 
 namespace sheetflow {
+
+// The minimum-image map of a box, with the inverse lengths kept so that hot loops multiply, not divide.
+struct PeriodicImage {
+  double lx, ly, inv_lx, inv_ly;
+  Vec3 operator()(Vec3 d) const {
+    d.x -= lx * std::nearbyint(d.x * inv_lx);
+    d.y -= ly * std::nearbyint(d.y * inv_ly);
+    return d;
+  }
+};
 
 // Periodic in x and y, bounded in z; lo <= position < hi.
 struct Box {
@@ -18,14 +29,11 @@ struct Box {
   double length_y() const { return hi.y - lo.y; }
   double plan_area() const { return length_x() * length_y(); }
   // Minimum-image displacement in the periodic directions x and y.
-  Vec3 minimum_image(Vec3 d) const {
-    const double lx = length_x(), ly = length_y();
-    d.x -= lx * std::nearbyint(d.x / lx);
-    d.y -= ly * std::nearbyint(d.y / ly);
-    return d;
-  }
+  Vec3 minimum_image(Vec3 d) const { return image()(d); }
+  PeriodicImage image() const { return {length_x(), length_y(), 1.0 / length_x(), 1.0 / length_y()}; }
   // Wraps x and y into [lo, hi).
   Vec3 wrap(Vec3 p) const {
+    if (p.x >= lo.x && p.x < hi.x && p.y >= lo.y && p.y < hi.y) return p;  // the common case: no division
     const double lx = length_x(), ly = length_y();
     p.x -= lx * std::floor((p.x - lo.x) / lx);
     p.y -= ly * std::floor((p.y - lo.y) / ly);

@@ -23,7 +23,10 @@ std::uint32_t add_body(World& w, const CompositeShape& shape, double density, co
   auto& b = w.bodies;
   const auto id = static_cast<std::uint32_t>(b.size());
   const double mass = shape.mass(density);
-  const Vec3 inertia = shape.inertia_cm(density);
+  // A sphere's three moments are equal exactly (2/5 m r^2), not to round-off: the integrator turns bodies of
+  // isotropic inertia exactly about omega instead of splitting the rotation.
+  const Vec3 inertia = shape.is_sphere() ? Vec3{1.0, 1.0, 1.0} * (0.4 * mass * shape.r1() * shape.r1())
+                                         : shape.inertia_cm(density);
   const Quat q = normalized(init.orientation);
 
   b.position.push_back(init.position);
