@@ -8,3 +8,7 @@ if(BENCH_SOURCES)
   target_compile_definitions(sheetflow_bench PRIVATE
                              SHEETFLOW_BENCH_CACHE_DIR="${CMAKE_CURRENT_BINARY_DIR}/settled_beds")
 endif()
+
+# Cross-code comparison with LAMMPS and LIGGGHTS (bench/compare.sh, bench/compare/RESULTS.md).
+add_executable(sheetflow_compare_bed ${CMAKE_CURRENT_SOURCE_DIR}/compare/compare_bed.cpp)
+target_link_libraries(sheetflow_compare_bed PRIVATE sheetflow_core sheetflow_warnings)

@@ -51,7 +51,7 @@ inline void free_rotor_turn(Quat& q, Vec3& L, const Vec3& inv_inertia, double ta
   // The body turns by phi about its axis k; the world angular momentum is unchanged, so its body-frame
   // components turn by -phi about the same axis. One cos/sin pair of phi/2 serves both (double-angle identities).
   double ch, sh;
-  small_angle_cos_sin(0.5 * L[k] * inv_inertia[k] * tau, ch, sh);
+  small_angle_cos_sin(L[k] * (0.5 * inv_inertia[k] * tau), ch, sh);  // one product on L's dependency chain
   const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
   constexpr int i = (k + 1) % 3, j = (k + 2) % 3;
   const double li = L[i], lj = L[j];
@@ -68,38 +68,83 @@ void rotate_about_principal_axis(Quat& q, Vec3& L, const Vec3& inv_inertia, int 
   else free_rotor_turn<2>(q, L, inv_inertia, tau);
 }
 
+namespace {
+
+// The splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of one body.
+inline void split_free_rotation(Quat& q, Vec3& L, const Vec3& inv_i, double dt) {
+  const double half = 0.5 * dt;
+  free_rotor_turn<2>(q, L, inv_i, half);
+  free_rotor_turn<1>(q, L, inv_i, half);
+  free_rotor_turn<0>(q, L, inv_i, dt);
+  free_rotor_turn<1>(q, L, inv_i, half);
+  free_rotor_turn<2>(q, L, inv_i, half);
+}
+
+// The same for two bodies at once. Each turn depends on the last through L, so one body's splitting is a
+// long chain of dependent products; written side by side, two bodies' chains run in parallel in the core.
+inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Vec3& lb, const Vec3& ib, double dt) {
+  const double half = 0.5 * dt;
+  free_rotor_turn<2>(qa, la, ia, half);
+  free_rotor_turn<2>(qb, lb, ib, half);
+  free_rotor_turn<1>(qa, la, ia, half);
+  free_rotor_turn<1>(qb, lb, ib, half);
+  free_rotor_turn<0>(qa, la, ia, dt);
+  free_rotor_turn<0>(qb, lb, ib, dt);
+  free_rotor_turn<1>(qa, la, ia, half);
+  free_rotor_turn<1>(qb, lb, ib, half);
+  free_rotor_turn<2>(qa, la, ia, half);
+  free_rotor_turn<2>(qb, lb, ib, half);
+}
+
+// Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in the body
+// frame as well, so L_body is unchanged; no splitting is needed.
+inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
+  const double l = norm(L);
+  if (!(l > 0.0)) return;
+  double ch, sh;
+  small_angle_cos_sin(0.5 * l * inv_i * dt, ch, sh);
+  const double f = sh / l;
+  q = q * Quat{ch, L.x * f, L.y * f, L.z * f};
+}
+
+// Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
+// round-off, so one Newton step for 1/|q|, (3 - |q|^2)/2, normalises to O((|q|^2 - 1)^2) without sqrt or division.
+inline void renormalise(Quat& q) {
+  const double f = 1.5 - 0.5 * (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  q = {q.w * f, q.x * f, q.y * f, q.z * f};
+}
+
+}  // namespace
+
 void drift(World& w, double dt) {
   auto& b = w.bodies;
-  const double half = 0.5 * dt;
   const std::size_t n = b.size();
+  constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
   for (std::size_t i = 0; i < n; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
-    Quat& q = b.orientation[i];
-    Vec3& L = b.angular_momentum[i];
     const Vec3& inv_i = b.inv_inertia[i];
     if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
-      // Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in
-      // the body frame as well, so L_body is unchanged; no splitting is needed.
-      const double l = norm(L);
-      if (l > 0.0) {
-        double ch, sh;
-        small_angle_cos_sin(0.5 * l * inv_i.x * dt, ch, sh);
-        const double f = sh / l;
-        q = q * Quat{ch, L.x * f, L.y * f, L.z * f};
-      }
+      isotropic_free_rotation(b.orientation[i], b.angular_momentum[i], inv_i.x, dt);
+      renormalise(b.orientation[i]);
+      update_derived_state(w, i);
+    } else if (waiting == none) {
+      waiting = i;
     } else {
-      free_rotor_turn<2>(q, L, inv_i, half);
-      free_rotor_turn<1>(q, L, inv_i, half);
-      free_rotor_turn<0>(q, L, inv_i, dt);
-      free_rotor_turn<1>(q, L, inv_i, half);
-      free_rotor_turn<2>(q, L, inv_i, half);
+      split_free_rotation(b.orientation[waiting], b.angular_momentum[waiting], b.inv_inertia[waiting],
+                          b.orientation[i], b.angular_momentum[i], inv_i, dt);
+      for (const std::size_t k : {waiting, i}) {
+        renormalise(b.orientation[k]);
+        update_derived_state(w, k);
+      }
+      waiting = none;
     }
-    // Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
-    // round-off, so one Newton step for 1/|q|, (3 - |q|^2)/2, normalises to O((|q|^2 - 1)^2) without sqrt or division.
-    const double f = 1.5 - 0.5 * (q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    q = {q.w * f, q.x * f, q.y * f, q.z * f};
-    update_derived_state(w, i);
+  }
+  if (waiting != none) {
+    split_free_rotation(b.orientation[waiting], b.angular_momentum[waiting], b.inv_inertia[waiting], dt);
+    renormalise(b.orientation[waiting]);
+    update_derived_state(w, waiting);
   }
 }
 
