@@ -13,6 +13,7 @@
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/default_case.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/app/threads_option.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/fluid_writer.hpp"
 #include "sheetflow/io/json_text.hpp"
@@ -32,6 +33,7 @@ struct RunArgs {
   bool overwrite = false;
   bool quiet = false;
   bool print_default = false;
+  int threads = 1;
 };
 
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
@@ -85,7 +87,7 @@ int run(const RunArgs& a) {
   std::size_t mobile = 0, fixed = 0;
   for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
   EngineSetup setup;
-  auto sim = make_simulation(spec, std::move(world), &setup);
+  auto sim = make_simulation(spec, std::move(world), &setup, resolve_threads(a.threads));
   const std::filesystem::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
   if (!a.quiet && mobile == 0) {
     std::fprintf(stderr, "%s\n  no mobile body (%zu fixed): the fluid alone; dt = %.4g s; %.4g s to simulate\n",
@@ -136,6 +138,7 @@ void add_run_command(CLI::App& cli) {
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different run");
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
   sub->add_flag("--print-default", args->print_default, "Print the built-in default case and exit");
+  add_threads_option(sub, args->threads);
   sub->callback([args]() {
     const int rc = run(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);

@@ -11,6 +11,7 @@
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/app/threads_option.hpp"
 #include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/checkpoint.hpp"
@@ -32,6 +33,7 @@ struct Args {
   bool overwrite = false, quiet = false, no_plot = false;
   double stop_at_s = 0.0;
   double checkpoint_minutes = 10.0;
+  int threads = 1;
 };
 
 std::string shape_name(const CaseSpec& spec) {
@@ -53,7 +55,8 @@ int run(const Args& a) {
   std::size_t mobile = 0, fixed = 0;
   for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
   EngineSetup setup;
-  auto sim = make_simulation(spec, std::move(world), &setup);
+  const int threads = resolve_threads(a.threads);
+  auto sim = make_simulation(spec, std::move(world), &setup, threads);
   const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite);
 
   const SheetFlowSpec& f = *spec.sheet_flow;
@@ -70,9 +73,9 @@ int run(const Args& a) {
   if (!a.quiet)
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies (%s), %zu fixed; tan(beta) = %g; dt = %.4g s = t_c/%.1f; settle %.3g s, "
-                 "then %zu periods of %.4g s (first %zu not scored)\n",
+                 "then %zu periods of %.4g s (first %zu not scored); %d thread(s)\n",
                  spec.title.c_str(), mobile, shape_name(spec).c_str(), fixed, spec.domain.bed_slope, setup.time_step.dt,
-                 setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods);
+                 setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods, threads);
   // A checkpoint left by an interrupted run of this case (the folder holds this case: prepare_run_folder
   // checked it) is continued; --overwrite starts again.
   const fs::path checkpoint = dir / "checkpoint.bin";
@@ -160,6 +163,7 @@ void add_sheet_flow_command(CLI::App& cli) {
   sub->add_option("-o,--output", args->output, "Output folder (overrides output.directory)");
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different case");
   sub->add_flag("--no-plot", args->no_plot, "Do not draw flux.png and profiles.png");
+  add_threads_option(sub, args->threads);
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
   sub->add_option("--stop-at-s", args->stop_at_s,
                   "Stop after this much simulated time (s, from the run's start) with a checkpoint; rerun to continue")

@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "sheetflow/contact/neighbour_list.hpp"
 #include "sheetflow/world/world.hpp"
 
@@ -51,19 +55,41 @@ inline void track_overlap(ContactStats& s, double overlap, double diameter, std:
 
 }  // namespace detail
 
-// Adds contact forces and torques (about each body's CM) into bodies.force / bodies.torque.
+// Per-thread force and torque accumulators of the threaded contact loop, kept between steps.
+struct ContactScratch {
+  std::vector<std::vector<Vec3>> force, torque;  // [thread][body]
+};
+
+namespace detail {
+
+inline void merge(ContactStats& into, const ContactStats& s) {
+  into.contacts += s.contacts;
+  into.wall_contacts += s.wall_contacts;
+  into.hidden_dropped += s.hidden_dropped;
+  into.mobile_ends += s.mobile_ends;
+  if (s.max_overlap_ratio > into.max_overlap_ratio) {  // ties keep the earlier part: deterministic
+    into.max_overlap_ratio = s.max_overlap_ratio;
+    into.max_overlap_m = s.max_overlap_m;
+    into.max_overlap_ball = s.max_overlap_ball;
+  }
+  into.force_from_fixed += s.force_from_fixed;
+}
+
+// The contacts of pairs [pair_begin, pair_end) and of balls [ball_begin, ball_end) with every wall, their
+// forces and torques added into force[] and torque[] (indexed by body).
 template <class Law>
-ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
-                                const ContactOptions& opt, double dt) {
+ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
+                                 const ContactOptions& opt, double dt, std::size_t pair_begin, std::size_t pair_end,
+                                 std::uint32_t ball_begin, std::uint32_t ball_end, Vec3* force, Vec3* torque) {
   ContactStats stats;
-  auto& bodies = w.bodies;
+  const auto& bodies = w.bodies;
   const auto& balls = w.balls;
   const auto& first = list.first();
   const auto& second = list.second();
   auto& springs = list.springs();
   const PeriodicImage image = w.box.image();
 
-  for (std::size_t p = 0; p < first.size(); ++p) {
+  for (std::size_t p = pair_begin; p < pair_end; ++p) {
     const std::uint32_t i = first[p], j = second[p];
     const Vec3 d = image(balls.position[j] - balls.position[i]);
     const double ri = balls.radius[i], rj = balls.radius[j];
@@ -74,13 +100,13 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     }
     const double dist = std::sqrt(dist2);
     const double overlap = reach - dist;
-    const Vec3 n = d / dist;
+    const Vec3 n = d * (1.0 / dist);
     const std::uint32_t bi = balls.body[i], bj = balls.body[j];
     // Contact point at the middle of the overlap; arms from each body's CM.
     const Vec3 arm_i = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
     const Vec3 arm_j = (balls.position[j] - bodies.position[bj]) - (rj - 0.5 * overlap) * n;
     if (opt.hidden_cap_filter &&
-        !(detail::on_visible_cap(w, i, bi, arm_i) && detail::on_visible_cap(w, j, bj, arm_j))) {
+        !(on_visible_cap(w, i, bi, arm_i) && on_visible_cap(w, j, bj, arm_j))) {
       springs[p] = Vec3{};
       ++stats.hidden_dropped;
       continue;
@@ -89,22 +115,22 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
                     (bodies.velocity[bj] + cross(bodies.angular_velocity[bj], arm_j));
     const double m_eff = 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]);
     const Vec3 f = law.force(overlap, n, vc, m_eff, springs[p], dt);
-    bodies.force[bi] += f;
-    bodies.torque[bi] += cross(arm_i, f);
-    bodies.force[bj] -= f;
-    bodies.torque[bj] -= cross(arm_j, f);
+    force[bi] += f;
+    torque[bi] += cross(arm_i, f);
+    force[bj] -= f;
+    torque[bj] -= cross(arm_j, f);
     if (bodies.inv_mass[bi] == 0.0) stats.force_from_fixed -= f;
     else if (bodies.inv_mass[bj] == 0.0) stats.force_from_fixed += f;
     ++stats.contacts;
     stats.mobile_ends += (bodies.inv_mass[bi] != 0.0) + (bodies.inv_mass[bj] != 0.0);
-    detail::track_overlap(stats, overlap, 2.0 * std::min(ri, rj), i);
+    track_overlap(stats, overlap, 2.0 * std::min(ri, rj), i);
   }
 
   const std::size_t nb = balls.size();
   for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
     const Wall& wall = w.walls[wi];
     Vec3* wall_springs = wall_history.spring.data() + wi * nb;
-    for (std::uint32_t i = 0; i < nb; ++i) {
+    for (std::uint32_t i = ball_begin; i < ball_end; ++i) {
       const std::uint32_t bi = balls.body[i];
       if (bodies.inv_mass[bi] == 0.0) continue;
       const double ri = balls.radius[i];
@@ -116,22 +142,72 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
       const double overlap = ri - gap;
       const Vec3 n = -wall.normal;  // from the ball into the wall
       const Vec3 arm = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
-      if (opt.hidden_cap_filter && !detail::on_visible_cap(w, i, bi, arm)) {
+      if (opt.hidden_cap_filter && !on_visible_cap(w, i, bi, arm)) {
         wall_springs[i] = Vec3{};
         ++stats.hidden_dropped;
         continue;
       }
       const Vec3 vc = bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm);
       const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt);
-      bodies.force[bi] += f;
-      bodies.torque[bi] += cross(arm, f);
+      force[bi] += f;
+      torque[bi] += cross(arm, f);
       stats.force_from_fixed += f;
       ++stats.contacts;
       ++stats.wall_contacts;
       ++stats.mobile_ends;
-      detail::track_overlap(stats, overlap, 2.0 * ri, i);
+      track_overlap(stats, overlap, 2.0 * ri, i);
     }
   }
+  return stats;
+}
+
+}  // namespace detail
+
+// Adds contact forces and torques (about each body's CM) into bodies.force / bodies.torque. With threads > 1
+// the pairs and balls are cut into one contiguous part per thread, each accumulated apart and summed per
+// body in thread order: the result depends on the thread count (round-off) but is repeatable for a given one.
+// One thread adds into the bodies' arrays directly, in list order.
+template <class Law>
+ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
+                                const ContactOptions& opt, double dt, ContactScratch* scratch = nullptr,
+                                int threads = 1) {
+  auto& bodies = w.bodies;
+  const std::size_t pairs = list.size();
+  const auto nb = static_cast<std::uint32_t>(w.balls.size());
+  if (threads <= 1 || scratch == nullptr)
+    return detail::accumulate_contacts(w, list, wall_history, law, opt, dt, 0, pairs, 0, nb, bodies.force.data(),
+                                       bodies.torque.data());
+  const std::size_t n = bodies.size();
+  const auto t_count = static_cast<std::size_t>(threads);
+  scratch->force.resize(t_count);
+  scratch->torque.resize(t_count);
+  std::vector<ContactStats> part(t_count);
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef _OPENMP
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto used = static_cast<std::size_t>(omp_get_num_threads());
+#else
+    const std::size_t t = 0, used = 1;
+#endif
+    auto& f = scratch->force[t];
+    auto& tq = scratch->torque[t];
+    f.assign(n, Vec3{});
+    tq.assign(n, Vec3{});
+    part[t] = detail::accumulate_contacts(w, list, wall_history, law, opt, dt, pairs * t / used,
+                                          pairs * (t + 1) / used, static_cast<std::uint32_t>(nb * t / used),
+                                          static_cast<std::uint32_t>(nb * (t + 1) / used), f.data(), tq.data());
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < used; ++k) {
+        bodies.force[i] += scratch->force[k][i];
+        bodies.torque[i] += scratch->torque[k][i];
+      }
+    }
+  }
+  ContactStats stats;
+  for (const ContactStats& s : part) detail::merge(stats, s);
   return stats;
 }
 

@@ -3,13 +3,18 @@
 
 #include <cmath>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
 
-void kick(Bodies& b, double h) {
-  const std::size_t n = b.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void kick(Bodies& b, double h, int threads) {
+  const auto n = static_cast<std::ptrdiff_t>(b.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
     b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
     b.angular_momentum[i] += rotate_inverse(b.orientation[i], b.torque[i]) * h;
@@ -116,12 +121,14 @@ inline void renormalise(Quat& q) {
 
 }  // namespace
 
-void drift(World& w, double dt) {
+namespace {
+
+// The drift of bodies [begin, end).
+void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
-  const std::size_t n = b.size();
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
@@ -145,6 +152,25 @@ void drift(World& w, double dt) {
     split_free_rotation(b.orientation[waiting], b.angular_momentum[waiting], b.inv_inertia[waiting], dt);
     renormalise(b.orientation[waiting]);
     update_derived_state(w, waiting);
+  }
+}
+
+}  // namespace
+
+void drift(World& w, double dt, int threads) {
+  // Every body drifts on its own (the pairing above only interleaves arithmetic), so the result is the
+  // same for any thread count, bit for bit.
+  const std::size_t n = w.bodies.size();
+  if (threads <= 1) return drift_range(w, dt, 0, n);
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef _OPENMP
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto used = static_cast<std::size_t>(omp_get_num_threads());
+#else
+    const std::size_t t = 0, used = 1;
+#endif
+    drift_range(w, dt, n * t / used, n * (t + 1) / used);
   }
 }
 

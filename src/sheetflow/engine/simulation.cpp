@@ -13,6 +13,7 @@ namespace sheetflow {
 Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options, std::optional<FluidCoupling> fluid)
     : world_(std::move(world)), law_(std::move(law)), options_(options), fluid_(std::move(fluid)) {
   if (!(options_.dt > 0.0)) throw std::invalid_argument("time step dt must be positive");
+  if (options_.threads < 1) throw std::invalid_argument("the number of threads must be at least 1");
   double max_radius = 0.0;
   for (const double r : world_.balls.radius) max_radius = std::max(max_radius, r);
   if (max_radius <= 0.0 && !fluid_) throw std::invalid_argument("the world has no balls");
@@ -32,7 +33,8 @@ void Simulation::compute_forces(double step_dt, double t) {
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
-        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt);
+        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt, &contact_scratch_,
+                                  options_.threads);
       },
       law_);
   // Last: the fluid's reaction needs each body's other forces; the fluid advances here in a step.
@@ -48,13 +50,16 @@ void Simulation::refresh_forces() {
 
 void Simulation::step() {
   const double dt = options_.dt;
-  kick(world_.bodies, 0.5 * dt);
-  drift(world_, dt);
+  const int threads = options_.threads;
+  kick(world_.bodies, 0.5 * dt, threads);
+  drift(world_, dt, threads);
   if (has_balls()) list_.update(world_);
   compute_forces(dt, world_.time + dt);
-  kick(world_.bodies, 0.5 * dt);
+  kick(world_.bodies, 0.5 * dt, threads);
   auto& b = world_.bodies;
-  for (std::size_t i = 0; i < b.size(); ++i) b.angular_velocity[i] = b.angular_velocity_of(i);
+  const auto n = static_cast<std::ptrdiff_t>(b.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i) b.angular_velocity[i] = b.angular_velocity_of(i);
   world_.time += dt;
   ++world_.step;
 }

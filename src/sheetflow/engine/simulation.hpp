@@ -20,6 +20,9 @@ struct EngineOptions {
   double dt = 0.0;               // s
   double skin = 0.0;             // Verlet skin, m
   ContactOptions contact;
+  // OpenMP threads of the step. Results are repeatable bit for bit for a given count; other counts differ
+  // by round-off in the contact-force sums (and so, in a chaotic bed, in detail but not in statistics).
+  int threads = 1;
 };
 
 struct Energies {
@@ -65,6 +68,7 @@ class Simulation {
   EngineOptions options_;
   NeighbourList list_;
   WallHistory wall_history_;
+  ContactScratch contact_scratch_;
   ContactStats stats_;
   std::optional<FluidCoupling> fluid_;
 };

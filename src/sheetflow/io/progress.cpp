@@ -29,6 +29,7 @@ void Progress::update(double simulated_s, std::uint64_t steps) {
     started_ = true;
     start_ = last_ = now;
     start_steps_ = steps;
+    start_t_ = simulated_s;
     return;
   }
   const double since = std::chrono::duration<double>(now - last_).count();
@@ -46,7 +47,9 @@ void Progress::print(double t, std::uint64_t steps, bool final) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = wall > 0 ? static_cast<double>(steps - start_steps_) / wall : 0.0;
   const double frac = total_ > 0 ? std::min(1.0, t / total_) : 1.0;
-  const double eta = frac > 0 ? wall * (1.0 - frac) / frac : NAN;
+  // From this invocation's own pace: a run continued from a checkpoint starts part-way.
+  const double done_here = t - start_t_;
+  const double eta = done_here > 0 ? wall * std::max(0.0, total_ - t) / done_here : NAN;
   char line[256];
   if (tty_) {
     const int width = 24, filled = static_cast<int>(frac * width);

@@ -23,6 +23,7 @@ class Progress {
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point start_, last_;
   std::uint64_t start_steps_ = 0;
+  double start_t_ = 0.0;  // simulated time at the first update, s
   bool started_ = false;
 };
 

@@ -329,8 +329,9 @@ EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
   return s;
 }
 
-std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out) {
-  const EngineSetup s = engine_setup(spec, world);
+std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out, int threads) {
+  EngineSetup s = engine_setup(spec, world);
+  s.options.threads = threads;
   if (setup_out) *setup_out = s;
   std::optional<FluidCoupling> fluid;
   if (spec.fluid) fluid.emplace(FluidColumn(spec.fluid->column), make_free_stream(spec.fluid->free_stream), spec.fluid->coupling);

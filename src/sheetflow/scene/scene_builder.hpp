@@ -30,7 +30,9 @@ FreeStream make_free_stream(const FreeStreamSpec& f);
 // Time step from the lightest body pair's contact duration (SPEC §3), skin from the smallest ball; a case
 // with a fluid and no mobile body uses [time] dt_s or kFluidOnlyDefaultDt_s.
 EngineSetup engine_setup(const CaseSpec& spec, const World& world);
-std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out = nullptr);
+// threads: OpenMP threads of the step (EngineOptions::threads).
+std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out = nullptr,
+                                            int threads = 1);
 
 // Radius of the smallest ball centred on the body's CM that contains the body (m).
 double bounding_radius(const class CompositeShape& shape);
