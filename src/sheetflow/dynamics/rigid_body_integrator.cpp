@@ -11,13 +11,23 @@
 
 namespace sheetflow {
 
-void kick(Bodies& b, double h, int threads) {
+namespace {
+
+inline void kick_body(Bodies& b, std::size_t i, double h) {
+  b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
+  b.angular_momentum[i] += rotate_inverse(b.orientation[i], b.torque[i]) * h;
+}
+
+}  // namespace
+
+void kick(Bodies& b, double h, int threads, bool refresh_angular_velocity) {
   const auto n = static_cast<std::ptrdiff_t>(b.size());
 #pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (b.inv_mass[i] == 0.0) continue;
-    b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
-    b.angular_momentum[i] += rotate_inverse(b.orientation[i], b.torque[i]) * h;
+    const auto k = static_cast<std::size_t>(i);
+    if (b.inv_mass[k] == 0.0) continue;
+    kick_body(b, k, h);
+    if (refresh_angular_velocity) b.angular_velocity[k] = b.angular_velocity_of(k);
   }
 }
 
@@ -102,14 +112,23 @@ inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Ve
 }
 
 // Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in the body
-// frame as well, so L_body is unchanged; no splitting is needed.
+// frame as well, so L_body is unchanged; no splitting is needed. The turn by x = a |L| (a = dt / 2I) needs
+// cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2: no square root on the common path.
 inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
-  const double l = norm(L);
-  if (!(l > 0.0)) return;
-  double ch, sh;
-  small_angle_cos_sin(0.5 * l * inv_i * dt, ch, sh);
-  const double f = sh / l;
-  q = q * Quat{ch, L.x * f, L.y * f, L.z * f};
+  const double a = 0.5 * inv_i * dt;
+  const double x2 = a * a * norm2(L);
+  double c, f;
+  if (x2 < 1e-6) {  // |x| < 1e-3: the terms dropped are below 2e-22 relative, as in small_angle_cos_sin
+    constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i12 = 1.0 / 12.0, i30 = 1.0 / 30.0;
+    f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30));
+  } else {
+    const double l = std::sqrt(norm2(L));
+    double s;
+    small_angle_cos_sin(a * l, c, s);
+    f = s / l;
+  }
+  q = q * Quat{c, L.x * f, L.y * f, L.z * f};
 }
 
 // Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
@@ -123,13 +142,14 @@ inline void renormalise(Quat& q) {
 
 namespace {
 
-// The drift of bodies [begin, end).
-void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
+// The drift of bodies [begin, end), each after a kick by kick_h (when not 0): one pass over the bodies' data.
+void drift_range(World& w, double dt, std::size_t begin, std::size_t end, double kick_h) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
+    if (kick_h != 0.0) kick_body(b, i, kick_h);
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
     if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
@@ -157,11 +177,11 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
 
 }  // namespace
 
-void drift(World& w, double dt, int threads) {
+void kick_and_drift(World& w, double kick_h, double dt, int threads) {
   // Every body drifts on its own (the pairing above only interleaves arithmetic), so the result is the
   // same for any thread count, bit for bit.
   const std::size_t n = w.bodies.size();
-  if (threads <= 1) return drift_range(w, dt, 0, n);
+  if (threads <= 1) return drift_range(w, dt, 0, n, kick_h);
 #pragma omp parallel num_threads(threads)
   {
 #ifdef _OPENMP
@@ -170,8 +190,10 @@ void drift(World& w, double dt, int threads) {
 #else
     const std::size_t t = 0, used = 1;
 #endif
-    drift_range(w, dt, n * t / used, n * (t + 1) / used);
+    drift_range(w, dt, n * t / used, n * (t + 1) / used, kick_h);
   }
 }
+
+void drift(World& w, double dt, int threads) { kick_and_drift(w, 0.0, dt, threads); }
 
 }  // namespace sheetflow

@@ -27,9 +27,9 @@ Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options
 
 void Simulation::compute_forces(double step_dt, double t) {
   auto& b = world_.bodies;
-  std::fill(b.force.begin(), b.force.end(), Vec3{});
+  // Gravity written as the first force (one pass instead of zeroing and then adding).
+  for (std::size_t i = 0; i < b.size(); ++i) b.force[i] = b.inv_mass[i] != 0.0 ? world_.gravity * b.mass[i] : Vec3{};
   std::fill(b.torque.begin(), b.torque.end(), Vec3{});
-  add_gravity(world_);
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
@@ -51,15 +51,13 @@ void Simulation::refresh_forces() {
 void Simulation::step() {
   const double dt = options_.dt;
   const int threads = options_.threads;
+  // Kick and drift stay separate passes: fused, each body's work becomes one long dependency chain and the
+  // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).
   kick(world_.bodies, 0.5 * dt, threads);
   drift(world_, dt, threads);
   if (has_balls()) list_.update(world_);
   compute_forces(dt, world_.time + dt);
-  kick(world_.bodies, 0.5 * dt, threads);
-  auto& b = world_.bodies;
-  const auto n = static_cast<std::ptrdiff_t>(b.size());
-#pragma omp parallel for schedule(static) num_threads(threads) if (threads > 1)
-  for (std::ptrdiff_t i = 0; i < n; ++i) b.angular_velocity[i] = b.angular_velocity_of(i);
+  kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true);
   world_.time += dt;
   ++world_.step;
 }

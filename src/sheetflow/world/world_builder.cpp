@@ -62,10 +62,14 @@ void update_derived_state(World& w, std::size_t i) {
   auto& b = w.bodies;
   const Quat& q = b.orientation[i];
   b.angular_velocity[i] = b.angular_velocity_of(i);
-  b.axis[i] = rotate(q, {0.0, 0.0, 1.0});
+  // R(q) e_z, the third column of the rotation matrix, written out.
+  const Vec3 axis{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
+  b.axis[i] = axis;
   const std::uint32_t end = b.first_ball[i] + b.ball_count[i];
   for (std::uint32_t k = b.first_ball[i]; k < end; ++k) {
-    w.balls.position[k] = b.position[i] + rotate(q, w.balls.offset[k]);
+    // The balls of a composite sit on its symmetry axis (a sphere's at its centre): no full rotation needed.
+    const Vec3& o = w.balls.offset[k];
+    w.balls.position[k] = b.position[i] + (o.x == 0.0 && o.y == 0.0 ? o.z * axis : rotate(q, o));
   }
 }
 
