@@ -12,6 +12,7 @@
 #include "sheetflow/math/vec3.hpp"
 #include "sheetflow/shape/composite_shape.hpp"
 #include "sheetflow/world/world.hpp"
+#include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow::testing {
 
@@ -62,6 +63,28 @@ inline std::vector<BallPair> brute_force_pairs(const World& w, double skin) {
     }
   }
   return pairs;
+}
+
+
+// 60 beach-sand grains and spheres (radius r1 and 0.8 r1) thrown at one another above a floor, periodic in x
+// and y: a small bed with many collisions and pair-list rebuilds.
+inline World tumbling_grains(double r1) {
+  World w = empty_world({0.0, 0.0, 0.0}, {16.0 * r1, 12.0 * r1, 40.0 * r1}, {0.0, 0.0, -9.81});
+  w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int k = 0;
+  for (int iz = 0; iz < 5; ++iz)
+    for (int iy = 0; iy < 3; ++iy)
+      for (int ix = 0; ix < 4; ++ix, ++k) {
+        BodyInit init;
+        init.position = {(ix + 0.5) * 4.0 * r1, (iy + 0.5) * 4.0 * r1, (iz + 0.6) * 3.8 * r1};
+        init.orientation = random_orientation(rng);
+        init.velocity = {1.5 * u(rng), 1.5 * u(rng), 1.5 * u(rng)};                  // m/s
+        init.angular_velocity = {200.0 * u(rng), 200.0 * u(rng), 200.0 * u(rng)};  // rad/s
+        add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : beach_sand(r1), 2650.0, init);
+      }
+  return w;
 }
 
 }  // namespace sheetflow::testing
