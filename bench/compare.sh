@@ -13,7 +13,7 @@
 # Environment: CORE (the core everything is pinned to, default 1), SETTLE_SPHERES (default 80000 steps = 0.135 s),
 # SETTLE_COMPOSITES (default 150000 steps = 0.25 s), TIMED_STEPS (default 2000), REPEATS (default 3),
 # TOLERANCE (sanity-check tolerance in per cent, default 5), PROBLEMS (default "spheres composites"),
-# CODES (default "sheetflow lammps liggghts").
+# CODES (default "sheetflow sheetflow_2threads lammps liggghts"; sheetflow_2threads runs on cores 0 and 1).
 #
 # LAMMPS and LIGGGHTS are benchmark tools only: this script installs the Debian packages `lammps` and
 # `liggghts` (apt-get, needs root or sudo) when `lmp` or `liggghts` is missing; nothing else in the project
@@ -32,7 +32,7 @@ timed="${TIMED_STEPS:-2000}"
 repeats="${REPEATS:-3}"
 tolerance="${TOLERANCE:-5}"
 problems="${PROBLEMS:-spheres composites}"
-codes="${CODES:-sheetflow lammps liggghts}"
+codes="${CODES:-sheetflow sheetflow_2threads lammps liggghts}"
 py=/usr/bin/python3
 pin=(taskset -c "$core")
 
@@ -78,6 +78,8 @@ for p in $problems; do
     echo "[$(date -u +%H:%M:%S)] $c $p (settle $(settle_of "$p") steps, then $repeats x $timed timed steps; load $(sed 's/.*load average: //' "$work/load_${c}_${p}.txt")) -> $log"
     case $c in
       sheetflow) "${pin[@]}" "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
+      sheetflow_2threads)   # the same run on both cores: the OpenMP speed-up
+        SHEETFLOW_THREADS=2 taskset -c 0,1 "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
       lammps)
         "${pin[@]}" lmp -in "$p.lmp" -log none -echo none -var rigid_file composites.rigid20 >"$log" 2>&1 || true
         if grep -q "Incorrect rigid body format" "$log"; then   # LAMMPS before 2021: 11-column infile

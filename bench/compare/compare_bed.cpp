@@ -5,7 +5,8 @@
 //       then REPEATS times TIMED_STEPS steps, each timed on the wall clock, one after the other on the same
 //       simulation (as the LAMMPS and LIGGGHTS inputs do with consecutive `run` commands). Prints key=value lines.
 //       SKIN_M: the Verlet skin to use (m); the case's time.skin_fraction is rescaled so that the engine's skin
-//       comes out at this value whatever length the engine multiplies the fraction by. One thread.
+//       comes out at this value whatever length the engine multiplies the fraction by. One thread unless
+//       SHEETFLOW_THREADS is set.
 //   sheetflow_compare_bed --shape CASE.toml
 //       prints the mass, principal inertia and ball radii/offsets of the case's first body, as built by
 //       build_world: bench/compare/make_inputs.py gives the other codes exactly these values.
@@ -97,7 +98,11 @@ int main(int argc, char** argv) {
     }
     spec.time.skin_fraction *= skin / case_skin;  // the skin is proportional to the fraction
   }
-  auto sim = make_simulation(spec, std::move(world));
+  // SHEETFLOW_THREADS (environment): OpenMP threads of the step, 1 by default.
+  const char* threads_env = std::getenv("SHEETFLOW_THREADS");
+  const int threads = threads_env ? std::max(1, std::atoi(threads_env)) : 1;
+  auto sim = make_simulation(spec, std::move(world), nullptr, threads);
+  std::printf("threads=%d\n", threads);
   const auto& bodies = sim->world().bodies;
   const auto& balls = sim->world().balls;
   std::printf("bodies=%zu\nballs=%zu\n", bodies.size(), balls.size());

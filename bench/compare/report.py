@@ -11,7 +11,7 @@ import statistics
 import sys
 
 work, timed, repeats, tol = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
-CODES = ["sheetflow", "lammps", "liggghts"]
+CODES = ["sheetflow", "sheetflow_2threads", "lammps", "liggghts"]
 PROBLEMS = [("spheres", 1), ("composites", 2)]   # balls per body
 
 
@@ -53,7 +53,7 @@ for prob, bpb in PROBLEMS:
         if text is None:
             continue
         try:
-            r = parse_sheetflow(text) if code == "sheetflow" else parse_md(text, bpb)
+            r = parse_sheetflow(text) if code.startswith("sheetflow") else parse_md(text, bpb)
         except (KeyError, ValueError):
             r = None
         if r is None or len(r["walls"]) < 1:
@@ -82,7 +82,12 @@ for prob, _ in PROBLEMS:
         if r is None:
             lines.append(f"| {code} | {prob} | — | — | — | — | not run / failed | | | | | |")
             continue
-        ratio = "1 (reference)" if code == "sheetflow" else (f"{sf['body_rate'] / r['body_rate']:.2f}" if sf else "—")
+        if code == "sheetflow":
+            ratio = "1 (reference)"
+        elif code == "sheetflow_2threads":  # the other way round: the speed-up of two threads over one
+            ratio = f"2 threads ÷ 1 thread: {r['body_rate'] / sf['body_rate']:.2f}" if sf else "—"
+        else:
+            ratio = f"{sf['body_rate'] / r['body_rate']:.2f}" if sf else "—"
         lines.append(f"| {code} | {prob} | {r['bodies']} | {r['balls']} | {r['cpb']:.3f} | {timed} | {r['median']:.3f} | "
                      f"{', '.join(f'{w:.3f}' for w in r['walls'])} | {r['body_rate'] / 1e6:.2f} M | {r['ball_rate'] / 1e6:.2f} M | "
                      f"{ratio} | {r['load']} |")

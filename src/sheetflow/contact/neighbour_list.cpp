@@ -16,19 +16,20 @@ void NeighbourList::configure(const World& w, double skin, double max_radius) {
   position_at_build_.clear();
 }
 
-bool NeighbourList::needs_rebuild(const World& w) const {
+bool NeighbourList::needs_rebuild(const World& w, int threads) const {
   const auto& p = w.balls.position;
   if (position_at_build_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   const PeriodicImage image = w.box.image();
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (norm2(image(p[i] - position_at_build_[i])) > limit2) return true;
-  }
-  return false;
+  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (threads > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(image(p[i] - position_at_build_[i])) > limit2;
+  return moved;
 }
 
-bool NeighbourList::update(const World& w) {
-  if (!needs_rebuild(w)) return false;
+bool NeighbourList::update(const World& w, int threads) {
+  if (!needs_rebuild(w, threads)) return false;
   rebuild(w);
   return true;
 }

@@ -16,8 +16,8 @@ class NeighbourList {
  public:
   // skin (m) > 0; max_radius: largest ball radius (m).
   void configure(const World& world, double skin, double max_radius);
-  // Rebuilds if needed; returns true if it did.
-  bool update(const World& world);
+  // Rebuilds if needed; returns true if it did. threads: OpenMP threads of the skin check.
+  bool update(const World& world, int threads = 1);
   void rebuild(const World& world);
 
   std::size_t size() const { return a_.size(); }
@@ -29,7 +29,7 @@ class NeighbourList {
   double skin() const { return skin_; }
 
  private:
-  bool needs_rebuild(const World& world) const;
+  bool needs_rebuild(const World& world, int threads) const;
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
   CellList cells_;

@@ -27,9 +27,15 @@ Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options
 
 void Simulation::compute_forces(double step_dt, double t) {
   auto& b = world_.bodies;
-  // Gravity written as the first force (one pass instead of zeroing and then adding).
-  for (std::size_t i = 0; i < b.size(); ++i) b.force[i] = b.inv_mass[i] != 0.0 ? world_.gravity * b.mass[i] : Vec3{};
-  std::fill(b.torque.begin(), b.torque.end(), Vec3{});
+  // Gravity written as the first force (one pass instead of zeroing and then adding). Threaded with the same
+  // static split of the bodies as the integrator, so that each thread's bodies stay in its own core's cache.
+  const auto n = static_cast<std::ptrdiff_t>(b.size());
+  const Vec3 g = world_.gravity;
+#pragma omp parallel for schedule(static) num_threads(options_.threads) if (options_.threads > 1)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    b.force[i] = b.inv_mass[i] != 0.0 ? g * b.mass[i] : Vec3{};
+    b.torque[i] = Vec3{};
+  }
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
@@ -55,7 +61,7 @@ void Simulation::step() {
   // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).
   kick(world_.bodies, 0.5 * dt, threads);
   drift(world_, dt, threads);
-  if (has_balls()) list_.update(world_);
+  if (has_balls()) list_.update(world_, threads);
   compute_forces(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true);
   world_.time += dt;
