@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bed_energy.hpp"
 #include "sheetflow/contact/contact_forces.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
 #include "sheetflow/dynamics/gravity.hpp"
@@ -96,16 +97,7 @@ std::filesystem::path cache_dir() {
   return SHEETFLOW_BENCH_CACHE_DIR;
 }
 
-// Mean kinetic energy per mobile body in units of m g d (m the mean body mass, d = 1.1 mm).
-double kinetic_energy_ratio(const Simulation& sim) {
-  const auto& b = sim.world().bodies;
-  double mass = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (!b.frozen(i)) mass += b.mass[i];
-  }
-  const Energies e = sim.energies();
-  return (e.translational + e.rotational) / (mass * 9.81 * 1.1e-3);
-}
+using sheetflow::bench::kinetic_energy_ratio;
 
 struct SettledBed {
   CaseSpec restart;  // the case with its grains replaced by the settled state file

@@ -21,6 +21,7 @@
 #include <sstream>
 #include <string>
 
+#include "../bed_energy.hpp"
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/scene/scene_builder.hpp"
@@ -44,17 +45,7 @@ CaseSpec read_case(const std::string& path) {
   return read_case_text(read_text(path), path, dir);
 }
 
-// Mean kinetic energy per mobile body in units of m g d (m the mean body mass, d = 1.1 mm), as in
-// bench/dense_bed_bench.cpp.
-double kinetic_energy_ratio(const Simulation& sim) {
-  const auto& b = sim.world().bodies;
-  double mass = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (!b.frozen(i)) mass += b.mass[i];
-  }
-  const Energies e = sim.energies();
-  return (e.translational + e.rotational) / (mass * 9.81 * 1.1e-3);
-}
+using sheetflow::bench::kinetic_energy_ratio;
 
 int print_shape(const std::string& path) {
   const CaseSpec spec = read_case(path);

@@ -6,11 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -184,19 +181,15 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
   std::vector<ContactStats> part(t_count);
 #pragma omp parallel num_threads(threads)
   {
-#ifdef _OPENMP
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto used = static_cast<std::size_t>(omp_get_num_threads());
-#else
-    const std::size_t t = 0, used = 1;
-#endif
+    const ThreadPart me = this_thread_part();
+    const std::size_t t = me.index, used = me.count;
     auto& f = scratch->force[t];
     auto& tq = scratch->torque[t];
     f.assign(n, Vec3{});
     tq.assign(n, Vec3{});
-    part[t] = detail::accumulate_contacts(w, list, wall_history, law, opt, dt, pairs * t / used,
-                                          pairs * (t + 1) / used, static_cast<std::uint32_t>(nb * t / used),
-                                          static_cast<std::uint32_t>(nb * (t + 1) / used), f.data(), tq.data());
+    part[t] = detail::accumulate_contacts(w, list, wall_history, law, opt, dt, me.begin(pairs), me.end(pairs),
+                                          static_cast<std::uint32_t>(me.begin(nb)),
+                                          static_cast<std::uint32_t>(me.end(nb)), f.data(), tq.data());
 #pragma omp barrier
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {

@@ -3,10 +3,7 @@
 
 #include <cmath>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
+#include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -142,14 +139,13 @@ inline void renormalise(Quat& q) {
 
 namespace {
 
-// The drift of bodies [begin, end), each after a kick by kick_h (when not 0): one pass over the bodies' data.
-void drift_range(World& w, double dt, std::size_t begin, std::size_t end, double kick_h) {
+// The drift of bodies [begin, end).
+void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
-    if (kick_h != 0.0) kick_body(b, i, kick_h);
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
     if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
@@ -177,23 +173,16 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end, double
 
 }  // namespace
 
-void kick_and_drift(World& w, double kick_h, double dt, int threads) {
+void drift(World& w, double dt, int threads) {
   // Every body drifts on its own (the pairing above only interleaves arithmetic), so the result is the
   // same for any thread count, bit for bit.
   const std::size_t n = w.bodies.size();
-  if (threads <= 1) return drift_range(w, dt, 0, n, kick_h);
+  if (threads <= 1) return drift_range(w, dt, 0, n);
 #pragma omp parallel num_threads(threads)
   {
-#ifdef _OPENMP
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    const auto used = static_cast<std::size_t>(omp_get_num_threads());
-#else
-    const std::size_t t = 0, used = 1;
-#endif
-    drift_range(w, dt, n * t / used, n * (t + 1) / used, kick_h);
+    const ThreadPart me = this_thread_part();
+    drift_range(w, dt, me.begin(n), me.end(n));
   }
 }
-
-void drift(World& w, double dt, int threads) { kick_and_drift(w, 0.0, dt, threads); }
 
 }  // namespace sheetflow

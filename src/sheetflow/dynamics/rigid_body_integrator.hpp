@@ -16,9 +16,6 @@ void kick(Bodies& bodies, double h, int threads = 1, bool refresh_angular_veloci
 // symplectic and time-reversible. Refreshes ball positions and world angular velocities.
 void drift(World& world, double dt, int threads = 1);
 
-// kick(h) then drift(dt), body by body in one pass over the data (the same numbers as the two calls).
-void kick_and_drift(World& world, double kick_h, double dt, int threads = 1);
-
 // One free-rotor sub-rotation about principal axis k by tau (exposed for tests).
 void rotate_about_principal_axis(Quat& q, Vec3& angular_momentum_body, const Vec3& inv_inertia, int k, double tau);
 
