@@ -346,12 +346,15 @@ TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) 
 TEST(RigidBodyIntegrator, AFreeSphereTurnsAboutItsAngularVelocityByOmegaTimesT) {
   // Isotropic inertia: the exact free rotation, no splitting; the angular momentum stays put in both frames.
   const Quat q0 = normalized(Quat{0.7, -0.2, 0.5, 0.1});
-  const Vec3 omega{300.0, -120.0, 450.0};  // rad/s, world frame
-  Simulation s = make_sim(lone_body_world(CompositeShape::sphere(0.5e-3), q0, omega), 1.0e-6);
+  // A 1 m sphere in the 100 m box (a millimetre grain there would need a vast cell grid); the same angle
+  // per step, |omega| dt / 2 = 2.8e-4 rad, as a DEM grain spinning at 560 rad/s with dt = 1 us.
+  const Vec3 omega{0.3, -0.12, 0.45};  // rad/s, world frame
+  const double dt = 1.0e-3;           // s
+  Simulation s = make_sim(lone_body_world(CompositeShape::sphere(1.0), q0, omega), dt);
   const Vec3 l_body0 = s.world().bodies.angular_momentum[0];
-  const int steps = 20000;
+  const int steps = 20000;  // 11 rad in all
   s.run_steps(steps);
-  const double angle = norm(omega) * steps * 1.0e-6;
+  const double angle = norm(omega) * steps * dt;
   const Quat expected = axis_angle(omega / norm(omega), angle) * q0;
   const Quat& q = s.world().bodies.orientation[0];
   const double sign = q.w * expected.w >= 0.0 ? 1.0 : -1.0;
