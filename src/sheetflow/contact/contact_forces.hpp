@@ -55,6 +55,7 @@ inline void track_overlap(ContactStats& s, double overlap, double diameter, std:
 // Per-thread force and torque accumulators of the threaded contact loop, kept between steps.
 struct ContactScratch {
   std::vector<std::vector<Vec3>> force, torque;  // [thread][body]
+  std::vector<ContactStats> stats;               // [thread]
 };
 
 namespace detail {
@@ -178,7 +179,8 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
   const auto t_count = static_cast<std::size_t>(threads);
   scratch->force.resize(t_count);
   scratch->torque.resize(t_count);
-  std::vector<ContactStats> part(t_count);
+  auto& part = scratch->stats;  // no allocation in the step once the sizes are set
+  part.assign(t_count, ContactStats{});
 #pragma omp parallel num_threads(threads)
   {
     const ThreadPart me = this_thread_part();
