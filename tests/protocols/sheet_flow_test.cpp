@@ -130,7 +130,7 @@ TEST(SheetFlow, MomentumOfFluidAndGrainsClosesWithEveryExternalImpulseOfASlopedB
     buoyant_weight_x += (b.mass[i] - rho * b.volume[i]) * sim->world().gravity.x;
   }
   const double p0 = grain_momentum();
-  double fluid_gain = 0.0, impulse = 0.0;
+  double fluid_gain = 0.0, impulse = 0.0, contact_impulse = 0.0;
   std::vector<double> before(n);
   for (int k = 0; k < 20000; ++k) {
     std::copy(col.velocity().begin(), col.velocity().end(), before.begin());
@@ -143,6 +143,7 @@ TEST(SheetFlow, MomentumOfFluidAndGrainsClosesWithEveryExternalImpulseOfASlopedB
       fluid_volume += eps * col.dz() * area;
     }
     const double g_fs = sim->fluid()->free_stream().mean_acceleration_m_per_s2(t0, sim->world().time);
+    contact_impulse += dt * std::abs(sim->contact_stats().force_from_fixed.x);
     impulse += dt * (rho * g_fs * (fluid_volume + mobile_volume) + buoyant_weight_x +
                      sim->contact_stats().force_from_fixed.x - col.wall_stress_Pa() * area -
                      sim->fluid()->force_on_fixed_bodies_N());
@@ -150,7 +151,8 @@ TEST(SheetFlow, MomentumOfFluidAndGrainsClosesWithEveryExternalImpulseOfASlopedB
   const double gain = fluid_gain + grain_momentum() - p0;
   std::cout << "sloped bed: fluid + grains gained " << gain << " kg m/s, external impulse " << impulse << "\n";
   EXPECT_NEAR(gain, impulse, 1e-9 * (std::abs(fluid_gain) + std::abs(impulse)));
-  EXPECT_GT(std::abs(sim->contact_stats().force_from_fixed.x), 0.0);
+  // The base's contacts took part in the balance (at some steps: grains bounce, so not at every one).
+  EXPECT_GT(contact_impulse, 0.0);
 }
 
 }  // namespace
