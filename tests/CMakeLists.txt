@@ -11,7 +11,10 @@ foreach(dir ${TEST_DIRS})
       target_link_libraries(test_${dir} PRIVATE sheetflow_core sheetflow_warnings GTest::gtest_main)
       target_compile_definitions(test_${dir} PRIVATE SHEETFLOW_BINARY="$<TARGET_FILE:sheetflow>")
       add_dependencies(test_${dir} sheetflow)
-      gtest_discover_tests(test_${dir} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+      # Tests run side by side (ctest -j): OpenMP threads that wait by sleeping, not spinning, so that a
+      # two-thread test sharing a core with others does not stall at every barrier.
+      gtest_discover_tests(test_${dir} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
+                           ENVIRONMENT "OMP_WAIT_POLICY=passive")
     endif()
   endif()
 endforeach()

@@ -1,5 +1,4 @@
 // Entry point of the `sheetflow` command: parses the command line and dispatches to a subcommand.
-#include <cstdlib>
 #include <CLI/CLI.hpp>
 
 #include <exception>
@@ -8,10 +7,6 @@
 #include "sheetflow/app/commands.hpp"
 
 int main(int argc, char** argv) {
-  // OpenMP threads wait at the step's barriers by spinning. libgomp's default spin (300 000 rounds) turns a
-  // core shared with another job into a stall of milliseconds per barrier; a short spin, then sleep, costs
-  // little on idle cores and nothing dramatic on busy ones. The user's own setting wins (overwrite = 0).
-  setenv("GOMP_SPINCOUNT", "10000", 0);
   CLI::App cli{"sheetflow " SHEETFLOW_VERSION
                " - discrete-element model of sheet-flow sediment transport under waves"};
   cli.require_subcommand(1);

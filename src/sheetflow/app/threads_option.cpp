@@ -8,7 +8,8 @@ namespace sheetflow::app {
 void add_threads_option(CLI::App* sub, int& threads) {
   sub->add_option("--threads", threads,
                   "OpenMP threads of the step (default 1; 0: every core). A run repeats bit for bit with the same "
-                  "count; other counts differ by round-off. Use more than 1 only on otherwise idle cores")
+                  "count; other counts differ by round-off. Use more than 1 only on otherwise idle cores, or set "
+                  "OMP_WAIT_POLICY=passive")
       ->check(CLI::Range(0, 1024));
 }
 
