@@ -228,9 +228,7 @@ void BM_StepPart(benchmark::State& state, const Bed* bed, Part part) {
   for (auto _ : state) {
     switch (part) {
       case Part::zero_and_gravity:
-        std::fill(b.force.begin(), b.force.end(), Vec3{});
-        std::fill(b.torque.begin(), b.torque.end(), Vec3{});
-        add_gravity(w);
+        start_forces_with_gravity(w);
         break;
       case Part::contact_forces:
       case Part::contact_pairs_only:

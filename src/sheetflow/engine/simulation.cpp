@@ -26,16 +26,7 @@ Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options
 }
 
 void Simulation::compute_forces(double step_dt, double t) {
-  auto& b = world_.bodies;
-  // Gravity written as the first force (one pass instead of zeroing and then adding). Threaded with the same
-  // static split of the bodies as the integrator, so that each thread's bodies stay in its own core's cache.
-  const auto n = static_cast<std::ptrdiff_t>(b.size());
-  const Vec3 g = world_.gravity;
-#pragma omp parallel for schedule(static) num_threads(options_.threads) if (options_.threads > 1)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    b.force[i] = b.inv_mass[i] != 0.0 ? g * b.mass[i] : Vec3{};
-    b.torque[i] = Vec3{};
-  }
+  start_forces_with_gravity(world_, options_.threads);
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
