@@ -35,14 +35,18 @@ endif()
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
+# HDF5 through pkg-config (Debian libhdf5-dev, serial): FindHDF5 needs the C language enabled.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+find_package(ZLIB REQUIRED)
 
 # The engine and everything but main(): one library, so tests and benchmarks link what the program runs.
 file(GLOB_RECURSE SHEETFLOW_SOURCES CONFIGURE_DEPENDS src/sheetflow/*.cpp)
 list(FILTER SHEETFLOW_SOURCES EXCLUDE REGEX ".*/app/main\\.cpp$")
 add_library(sheetflow_core STATIC ${SHEETFLOW_SOURCES})
 target_include_directories(sheetflow_core PUBLIC src)
-target_link_libraries(sheetflow_core PUBLIC tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX
-                      PRIVATE sheetflow_warnings)
+target_link_libraries(sheetflow_core PUBLIC tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX PkgConfig::HDF5
+                      ZLIB::ZLIB PRIVATE sheetflow_warnings)
 target_compile_definitions(sheetflow_core PUBLIC SHEETFLOW_VERSION="${PROJECT_VERSION}"
                            SHEETFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

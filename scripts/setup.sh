@@ -6,7 +6,9 @@ packages=(
   build-essential cmake g++ pkg-config
   libtomlplusplus-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
-  python3 python3-matplotlib python3-numpy
+  libhdf5-dev zlib1g-dev
+  python3 python3-matplotlib python3-numpy python3-h5py
+  paraview xvfb xauth   # the test that opens snapshots in ParaView (pvbatch, headless under xvfb-run)
 )
 
 missing=()

@@ -13,6 +13,7 @@
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/app/run_options.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/critical_angle_table.hpp"
 #include "sheetflow/io/progress.hpp"
@@ -23,13 +24,8 @@ namespace sheetflow::app {
 
 namespace {
 
-struct Args {
-  std::string case_file, output;
-  bool overwrite = false, quiet = false, no_plot = false;
-  unsigned jobs = 1;
-};
 
-int run(const Args& a) {
+int run(const RunOptions& a) {
   namespace fs = std::filesystem;
   CaseSpec spec = read_case_file(a.case_file);
   if (!spec.critical_angle)
@@ -45,6 +41,9 @@ int run(const Args& a) {
   // Repeats of the case that was overwritten are not results of this one.
   if (replaced_other) fs::remove_all(dir / "repeats");
   fs::create_directories(dir / "repeats");
+  RunOptions opts = a;
+  opts.command = "critical-angle";
+  write_run_record(dir, opts);
 
   std::vector<std::optional<CriticalAngleRow>> rows(jobs.size());
   std::size_t todo = 0;
@@ -132,8 +131,10 @@ int run(const Args& a) {
 
 }  // namespace
 
+int run_critical_angle_case(const RunOptions& o) { return run(o); }
+
 void add_critical_angle_command(CLI::App& cli) {
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RunOptions>();
   CLI::App* sub = cli.add_subcommand("critical-angle", "Tilting-bed experiment: critical angle against grain shape");
   sub->add_option("case", args->case_file, "Case file (TOML) with a [critical_angle] table")
       ->required()

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   sheetflow::app::add_critical_angle_command(cli);
   sheetflow::app::add_sheet_flow_command(cli);
   sheetflow::app::add_report_command(cli);
+  sheetflow::app::add_plot_command(cli);
+  sheetflow::app::add_resume_command(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

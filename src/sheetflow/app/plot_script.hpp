@@ -13,4 +13,22 @@ bool run_plot_script(const std::string& script, const std::filesystem::path& run
 // The same with any arguments (each quoted for the shell).
 bool run_plot_script(const std::string& script, const std::vector<std::string>& args);
 
+// The interpreter the scripts run with: $SHEETFLOW_PYTHON if set, else /usr/bin/python3 if it exists (Debian's,
+// with python3-matplotlib), else the first python3 on PATH.
+std::string plot_python();
+
+// True if plot_python() runs and imports every one of `modules` (e.g. {"matplotlib", "numpy"}).
+bool plot_python_imports(const std::vector<std::string>& modules);
+
+// What one script run did: `ok` if it was found and exited with status 0; `figures`, the files it reported
+// (its stdout lines "plot: PATH", one figure each); `failure`, why not when !ok.
+struct PlotScriptOutcome {
+  bool ok = false;
+  std::vector<std::filesystem::path> figures;
+  std::string failure;
+};
+// Runs tools/SCRIPT ARGS like run_plot_script, but prints nothing of its own: the script's stderr passes
+// through, its other stdout lines are copied to stdout, and the "plot:" lines are returned instead.
+PlotScriptOutcome run_plot_script_collecting(const std::string& script, const std::vector<std::string>& args);
+
 }  // namespace sheetflow::app

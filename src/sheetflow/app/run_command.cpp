@@ -13,7 +13,12 @@
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/default_case.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/app/run_options.hpp"
+#include "sheetflow/app/stop_signal.hpp"
 #include "sheetflow/app/threads_option.hpp"
+#include "sheetflow/io/binary_stream.hpp"
+#include "sheetflow/io/checkpoint.hpp"
+#include "sheetflow/io/snapshot_writer.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/fluid_writer.hpp"
 #include "sheetflow/io/json_text.hpp"
@@ -27,14 +32,8 @@ namespace sheetflow::app {
 
 namespace {
 
-struct RunArgs {
-  std::string case_file;
-  std::string output;
-  bool overwrite = false;
-  bool quiet = false;
-  bool print_default = false;
-  int threads = 1;
-};
+namespace fs = std::filesystem;
+
 
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
                          const TimedRunResult& r, std::size_t mobile, std::size_t fixed) {
@@ -65,11 +64,28 @@ std::string summary_json(const CaseSpec& spec, const Simulation& sim, const Engi
   return o.str();
 }
 
-int run(const RunArgs& a) {
-  if (a.print_default) {
-    std::cout << kDefaultCaseToml;
-    return 0;
+// The checkpoint's protocol blob: steps done, then the sizes of the growing outputs.
+struct RunPosition {
+  std::uint64_t steps = 0, timeseries_bytes = 0;
+  FluidWriter::Sizes fluid;
+  SnapshotWriter::Resume snapshots;
+  std::string encode() const {
+    BinaryOut o;
+    o.put(steps), o.put(timeseries_bytes), o.put(fluid.profiles), o.put(fluid.series);
+    o.put(snapshots.frames), o.put(snapshots.next_time_s);
+    return o.bytes();
   }
+  static RunPosition decode(const std::string& bytes, const std::string& file) {
+    BinaryIn in(bytes, file);
+    RunPosition p;
+    in.get(p.steps), in.get(p.timeseries_bytes), in.get(p.fluid.profiles), in.get(p.fluid.series);
+    in.get(p.snapshots.frames), in.get(p.snapshots.next_time_s);
+    if (!in.at_end()) throw std::runtime_error(file + ": run state has trailing bytes (corrupt?)");
+    return p;
+  }
+};
+
+int run(const RunOptions& a) {
   CaseSpec spec;
   if (a.case_file.empty()) {
     std::cerr << "sheetflow run: no case file given; running the built-in default case "
@@ -87,8 +103,14 @@ int run(const RunArgs& a) {
   std::size_t mobile = 0, fixed = 0;
   for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
   EngineSetup setup;
-  auto sim = make_simulation(spec, std::move(world), &setup, resolve_threads(a.threads));
-  const std::filesystem::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
+  RunOptions opts = a;
+  opts.command = "run";
+  opts.threads = resolve_threads(a.threads);
+  auto sim = make_simulation(spec, std::move(world), &setup, opts.threads);
+  const fs::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
+  const fs::path checkpoint = dir / "checkpoint.bin";
+  if (a.overwrite) fs::remove(checkpoint);  // otherwise an interrupted run of this case continues
+  write_run_record(dir, opts);
   if (!a.quiet && mobile == 0) {
     std::fprintf(stderr, "%s\n  no mobile body (%zu fixed): the fluid alone; dt = %.4g s; %.4g s to simulate\n",
                  spec.title.c_str(), fixed, setup.time_step.dt, spec.time.duration_s);
@@ -100,46 +122,99 @@ int run(const RunArgs& a) {
                  setup.time_step.steps_per_contact(), setup.time_step.contact_duration, setup.lightest_pair_mass_kg,
                  spec.time.duration_s);
   }
-  TimeSeriesWriter series((dir / "timeseries.csv").string());
-  std::vector<Observer*> observers{&series};
+  std::optional<RunPosition> resume;
+  if (fs::exists(checkpoint)) {
+    resume = RunPosition::decode(read_checkpoint(checkpoint.string(), *sim), checkpoint.string());
+    if (!a.quiet)
+      std::fprintf(stderr, "  continuing from %s at t = %.6g s\n", checkpoint.c_str(), sim->world().time);
+  } else if (a.resuming && !a.quiet) {
+    std::fprintf(stderr, "  no checkpoint in %s: starting the run from its beginning\n", dir.c_str());
+  }
+  std::optional<TimeSeriesWriter> series;
   std::optional<FluidWriter> fluid;
+  std::optional<SnapshotWriter> snapshots;
+  const std::string ts = (dir / "timeseries.csv").string();
+  const std::string fp = (dir / "fluid_profiles.csv").string(), fs_ = (dir / "fluid_series.csv").string();
+  const SnapshotFileInfo info{spec.title, resolved};
+  if (resume) series.emplace(ts, resume->timeseries_bytes); else series.emplace(ts);
+  std::vector<Observer*> observers{&*series};
   if (sim->fluid()) {
-    fluid.emplace((dir / "fluid_profiles.csv").string(), (dir / "fluid_series.csv").string());
+    if (resume) fluid.emplace(fp, fs_, resume->fluid); else fluid.emplace(fp, fs_);
     observers.push_back(&*fluid);
   }
+  if (spec.output.snapshot_interval_s > 0.0) {
+    const std::string h5 = (dir / "snapshots.h5").string();
+    if (resume) snapshots.emplace(h5, *sim, info, spec.output.snapshot_interval_s, resume->snapshots);
+    else snapshots.emplace(h5, *sim, info, spec.output.snapshot_interval_s);
+    observers.push_back(&*snapshots);
+  }
+  TimedRunControl control;
+  control.resume = resume.has_value();
+  control.resume_steps = resume ? resume->steps : 0;
+  control.checkpoint_every = {a.checkpoint_steps, 60.0 * a.checkpoint_minutes};
+  StopOnSignal stop_on_signal;
+  control.stop_at_s = a.stop_at_s;
+  control.stop_requested = []() { return StopOnSignal::requested(); };
+  control.checkpoint = [&](std::uint64_t steps) {
+    RunPosition p;
+    p.steps = steps;
+    p.timeseries_bytes = series->size();
+    if (fluid) p.fluid = fluid->sizes();
+    if (snapshots) {
+      snapshots->flush();
+      p.snapshots = snapshots->resume_state();
+    }
+    write_checkpoint(checkpoint.string(), *sim, p.encode());
+  };
   Progress progress("run", spec.time.duration_s, a.quiet);
   TimedRunResult result;
   try {
-    result = run_for_duration(*sim, spec.time.duration_s, spec.output.interval_s, observers, &progress);
+    result = run_for_duration(*sim, spec.time.duration_s, spec.output.interval_s, observers, &progress, control);
   } catch (...) {
     // Kept for diagnosis under another name: a state with NaN in it is not a valid initial state.
     write_state_file((dir / "failed_state.csv").string(), sim->world());
     throw;
   }
+  if (!result.finished) {
+    if (StopOnSignal::requested()) std::cerr << "sheetflow: stopped by signal " << StopOnSignal::signal_number() << "\n";
+    std::cout << "stopped at t = " << sim->world().time << " s with a checkpoint (" << checkpoint.string()
+              << "); continue with: sheetflow resume " << dir.string() << "\n";
+    return StopOnSignal::requested() ? 128 + StopOnSignal::signal_number() : 0;
+  }
   write_state_file((dir / "final_state.csv").string(), sim->world());
   write_text_atomically(dir / "summary.json", summary_json(spec, *sim, setup, result, mobile, fixed));
+  fs::remove(checkpoint);  // the run is complete
   if (!a.quiet) {
     std::fprintf(stderr, "done: %llu steps in %.1f s (%.3g body-steps/s)\n",
                  static_cast<unsigned long long>(result.steps), result.wall_seconds,
                  static_cast<double>(result.steps * sim->world().bodies.size()) / std::max(1e-9, result.wall_seconds));
   }
   std::cout << "results: " << dir.string() << "/ (case.resolved.toml, timeseries.csv, final_state.csv, summary.json"
-            << (fluid ? ", fluid_profiles.csv, fluid_series.csv" : "") << ")\n";
+            << (fluid ? ", fluid_profiles.csv, fluid_series.csv" : "")
+            << (snapshots ? ", snapshots.h5, snapshots.xdmf" : "") << ")\n";
   return 0;
 }
 
 }  // namespace
 
+int run_case(const RunOptions& o) { return run(o); }
+
 void add_run_command(CLI::App& cli) {
-  auto args = std::make_shared<RunArgs>();
+  auto args = std::make_shared<RunOptions>();
+  auto print_default = std::make_shared<bool>(false);
   CLI::App* sub = cli.add_subcommand("run", "Run a case: grains, with or without a fluid, or the fluid alone (the built-in default case when CASE is omitted)");
   sub->add_option("case", args->case_file, "Case file (TOML)")->check(CLI::ExistingFile);
   sub->add_option("-o,--output", args->output, "Output folder (overrides output.directory)");
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different run");
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
-  sub->add_flag("--print-default", args->print_default, "Print the built-in default case and exit");
+  sub->add_flag("--print-default", *print_default, "Print the built-in default case and exit");
   add_threads_option(sub, args->threads);
-  sub->callback([args]() {
+  add_checkpoint_options(sub, *args);
+  sub->callback([args, print_default]() {
+    if (*print_default) {
+      std::cout << kDefaultCaseToml;
+      return;
+    }
     const int rc = run(*args);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -1,7 +1,6 @@
 // `sheetflow sheet-flow CASE.toml`: a bed under wave periods, its transport per half cycle (SPEC §7).
 #include <CLI/CLI.hpp>
 
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,11 +10,14 @@
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
 #include "sheetflow/app/run_folder.hpp"
+#include "sheetflow/app/run_options.hpp"
+#include "sheetflow/app/stop_signal.hpp"
 #include "sheetflow/app/threads_option.hpp"
 #include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/io/sheet_flow_writer.hpp"
+#include "sheetflow/io/snapshot_writer.hpp"
 #include "sheetflow/io/state_file.hpp"
 #include "sheetflow/protocols/sheet_flow.hpp"
 #include "sheetflow/scene/scene_builder.hpp"
@@ -24,16 +26,20 @@ namespace sheetflow::app {
 
 namespace {
 
-// Set by SIGINT / SIGTERM: the run stops at its next output time with a checkpoint.
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void request_stop(int signal) { g_stop_signal = signal; }
+// The sheet-flow files, and a snapshot at each flux sample when one is due.
+class SinkWithSnapshots final : public SheetFlowSink {
+ public:
+  SinkWithSnapshots(SheetFlowWriter& files, SnapshotWriter* snapshots) : files_(files), snapshots_(snapshots) {}
+  void flux(const Simulation& sim, const FluxSample& f) override {
+    files_.flux(sim, f);
+    if (snapshots_) snapshots_->observe(sim);
+  }
+  void profile(const Simulation& sim, std::size_t period, double phase) override { files_.profile(sim, period, phase); }
+  void cycle(const CycleRecord& c) override { files_.cycle(c); }
 
-struct Args {
-  std::string case_file, output;
-  bool overwrite = false, quiet = false, no_plot = false;
-  double stop_at_s = 0.0;
-  double checkpoint_minutes = 10.0;
-  int threads = 1;
+ private:
+  SheetFlowWriter& files_;
+  SnapshotWriter* snapshots_;
 };
 
 std::string shape_name(const CaseSpec& spec) {
@@ -45,7 +51,7 @@ std::string shape_name(const CaseSpec& spec) {
   return name.empty() ? "none" : name;
 }
 
-int run(const Args& a) {
+int run(const RunOptions& a) {
   namespace fs = std::filesystem;
   CaseSpec spec = read_case_file(a.case_file);
   if (!spec.sheet_flow)
@@ -55,9 +61,13 @@ int run(const Args& a) {
   std::size_t mobile = 0, fixed = 0;
   for (std::size_t i = 0; i < world.bodies.size(); ++i) (world.bodies.frozen(i) ? fixed : mobile)++;
   EngineSetup setup;
-  const int threads = resolve_threads(a.threads);
+  RunOptions opts = a;
+  opts.command = "sheet-flow";
+  opts.threads = resolve_threads(a.threads);
+  const int threads = opts.threads;
   auto sim = make_simulation(spec, std::move(world), &setup, threads);
-  const fs::path dir = prepare_run_folder(spec.output.directory, write_case_toml(spec), a.overwrite);
+  const std::string resolved = write_case_toml(spec);
+  const fs::path dir = prepare_run_folder(spec.output.directory, resolved, a.overwrite);
 
   const SheetFlowSpec& f = *spec.sheet_flow;
   SheetFlowSettings s;
@@ -77,53 +87,70 @@ int run(const Args& a) {
                  spec.title.c_str(), mobile, shape_name(spec).c_str(), fixed, spec.domain.bed_slope, setup.time_step.dt,
                  setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods, threads);
   // A checkpoint left by an interrupted run of this case (the folder holds this case: prepare_run_folder
-  // checked it) is continued; --overwrite starts again.
+  // checked it) is continued, by `resume` or by the same command again; --overwrite starts again.
   const fs::path checkpoint = dir / "checkpoint.bin";
   if (a.overwrite) fs::remove(checkpoint);
+  write_run_record(dir, opts);
   std::optional<SheetFlowState> resume;
   std::unique_ptr<SheetFlowWriter> writer;
+  SnapshotWriter::Resume snapshot_resume;
   if (fs::exists(checkpoint)) {
     BinaryIn blob(read_checkpoint(checkpoint.string(), *sim), checkpoint.string());
     std::string state, sizes;
     blob.get(state);
     blob.get(sizes);
+    blob.get(snapshot_resume.frames);
+    blob.get(snapshot_resume.next_time_s);
     resume = SheetFlowState::decode(state);
     writer = std::make_unique<SheetFlowWriter>(dir.string(), sizes);
     if (!a.quiet)
       std::fprintf(stderr, "  continuing from %s at t = %.4g s\n", checkpoint.c_str(), sim->world().time);
   } else {
+    if (a.resuming && !a.quiet)
+      std::fprintf(stderr, "  no checkpoint in %s: starting the run from its beginning\n", dir.c_str());
     writer = std::make_unique<SheetFlowWriter>(dir.string());
   }
+  std::optional<SnapshotWriter> snapshots;
+  if (spec.output.snapshot_interval_s > 0.0) {
+    const std::string h5 = (dir / "snapshots.h5").string();
+    const SnapshotFileInfo info{spec.title, resolved};
+    if (resume) snapshots.emplace(h5, *sim, info, spec.output.snapshot_interval_s, snapshot_resume);
+    else snapshots.emplace(h5, *sim, info, spec.output.snapshot_interval_s);
+  }
+  SinkWithSnapshots sink(*writer, snapshots ? &*snapshots : nullptr);
   SheetFlowControl control;
   control.resume = resume ? &*resume : nullptr;
   control.stop_at_s = a.stop_at_s;
-  control.checkpoint_every_s = 60.0 * a.checkpoint_minutes;
-  control.stop_requested = []() { return g_stop_signal != 0; };
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
+  control.checkpoint_every = {a.checkpoint_steps, 60.0 * a.checkpoint_minutes};
+  StopOnSignal stop_on_signal;
+  control.stop_requested = []() { return StopOnSignal::requested(); };
   control.checkpoint = [&](const SheetFlowState& st) {
     BinaryOut blob;
     blob.put(st.encode());
     blob.put(writer->sizes());
+    if (snapshots) snapshots->flush();
+    const SnapshotWriter::Resume sr = snapshots ? snapshots->resume_state() : SnapshotWriter::Resume{};
+    blob.put(sr.frames);
+    blob.put(sr.next_time_s);
     write_checkpoint(checkpoint.string(), *sim, blob.bytes());
   };
   Progress progress("sheet-flow", total_s, a.quiet);
   SheetFlowResult r;
   try {
-    r = run_sheet_flow(*sim, s, *writer, &progress, control);
+    r = run_sheet_flow(*sim, s, sink, &progress, control);
   } catch (...) {
     write_state_file((dir / "failed_state.csv").string(), sim->world());
     throw;
   }
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
   if (!r.finished) {
-    if (g_stop_signal) std::cerr << "sheetflow: stopped by signal " << g_stop_signal << "\n";
+    if (StopOnSignal::requested()) std::cerr << "sheetflow: stopped by signal " << StopOnSignal::signal_number() << "\n";
     std::cout << "stopped at t = " << sim->world().time << " s with a checkpoint (" << checkpoint.string()
-              << "); run the same command again to continue\n";
-    return g_stop_signal ? 128 + g_stop_signal : 0;  // a stop asked for by --stop-at-s is a success
+              << "); continue with: sheetflow resume " << dir.string() << "\n";
+    // A stop asked for by --stop-at-s is a success.
+    return StopOnSignal::requested() ? 128 + StopOnSignal::signal_number() : 0;
   }
   writer->finish();
+  if (snapshots) snapshots->finish(*sim);
   write_state_file((dir / "final_state.csv").string(), sim->world());
   SheetFlowSummary sum;
   sum.title = spec.title;
@@ -148,14 +175,17 @@ int run(const Args& a) {
   }
   if (!a.no_plot) run_plot_script("plot_sheet_flow.py", dir);
   std::cout << "results: " << dir.string()
-            << "/ (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, flux.png, profiles.png)\n";
+            << "/ (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, "
+            << (snapshots ? "snapshots.h5, snapshots.xdmf, " : "") << "flux.png, profiles.png)\n";
   return 0;
 }
 
 }  // namespace
 
+int run_sheet_flow_case(const RunOptions& o) { return run(o); }
+
 void add_sheet_flow_command(CLI::App& cli) {
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RunOptions>();
   CLI::App* sub = cli.add_subcommand("sheet-flow", "Sheet flow under waves: transport per half cycle (King's tunnel)");
   sub->add_option("case", args->case_file, "Case file (TOML) with [fluid] and [sheet_flow] tables")
       ->required()
@@ -165,12 +195,7 @@ void add_sheet_flow_command(CLI::App& cli) {
   sub->add_flag("--no-plot", args->no_plot, "Do not draw flux.png and profiles.png");
   add_threads_option(sub, args->threads);
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
-  sub->add_option("--stop-at-s", args->stop_at_s,
-                  "Stop after this much simulated time (s, from the run's start) with a checkpoint; rerun to continue")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--checkpoint-minutes", args->checkpoint_minutes,
-                  "Wall-clock minutes between checkpoints (checkpoint.bin; a rerun continues from it)")
-      ->check(CLI::PositiveNumber);
+  add_checkpoint_options(sub, *args);
   sub->callback([args]() {
     if (const int code = run(*args); code != 0) throw CLI::RuntimeError(code);
   });

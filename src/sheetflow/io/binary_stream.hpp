@@ -69,6 +69,7 @@ class BinaryIn {
     return v;
   }
   bool at_end() const { return at_ == bytes_.size(); }
+  std::size_t remaining() const { return bytes_.size() - at_; }
 
  private:
   void need(std::size_t n) const {

@@ -395,8 +395,11 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
   }
   if (auto s = t.table("output")) {
     c.output.interval_s = s->number("interval_s", c.output.interval_s);
+    c.output.snapshot_interval_s = s->number("snapshot_interval_s", c.output.snapshot_interval_s);
     c.output.directory = s->string("directory").value_or(c.output.directory);
     s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
+    s->require(c.output.snapshot_interval_s >= 0.0, "snapshot_interval_s",
+               "must be zero (no snapshots) or positive (s)");
     s->finish();
   }
   if (auto s = t.table("sheet_flow")) {
@@ -500,7 +503,9 @@ std::string write_case_toml(const CaseSpec& c) {
                    {"skin_fraction", c.time.skin_fraction}};
   if (c.time.dt_s) time.insert("dt_s", *c.time.dt_s);
   root.insert("time", time);
-  root.insert("output", toml::table{{"interval_s", c.output.interval_s}, {"directory", c.output.directory}});
+  root.insert("output", toml::table{{"interval_s", c.output.interval_s},
+                                    {"snapshot_interval_s", c.output.snapshot_interval_s},
+                                    {"directory", c.output.directory}});
   if (const auto& f = c.fluid) {
     const auto& col = f->column;
     const auto& cp = f->coupling;

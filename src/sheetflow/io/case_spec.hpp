@@ -89,6 +89,8 @@ struct TimeSpec {
 
 struct OutputSpec {
   double interval_s = 0.01;
+  // HDF5 particle snapshots (snapshots.h5): a frame at the first output time at or after each multiple; 0: none.
+  double snapshot_interval_s = 0.1;
   std::string directory = "runs/case";
 };
 

@@ -1,6 +1,8 @@
 // Binary checkpoint of the engine's state.
 #include "sheetflow/io/checkpoint.hpp"
 
+#include <zlib.h>
+
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -11,7 +13,15 @@
 namespace sheetflow {
 
 namespace {
-constexpr char kMagic[] = "sheetflow-checkpoint-1";
+// The file: magic, format, program version, payload length and CRC-32 (zlib), then the payload. A run is
+// continued only by the version that wrote it: bit-for-bit continuation needs the same arithmetic.
+constexpr char kMagic[] = "sheetflow-checkpoint";
+constexpr std::uint32_t kFormat = 2;
+
+std::uint32_t crc_of(const std::string& bytes) {
+  return static_cast<std::uint32_t>(
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size())));
+}
 }
 
 struct CheckpointAccess {
@@ -31,7 +41,7 @@ struct CheckpointAccess {
     io(w.time), io(w.step), io(w.gravity), io(w.box), io(w.walls), io(w.shapes);
     bodies(io, w.bodies);
     balls(io, w.balls);
-    // The pair list's length is the state's, not the case's.
+    // The pair list's length is the state's, not the case's; its reference positions decide the next rebuild.
     io.any(sim.list_.a_), io.any(sim.list_.b_), io.any(sim.list_.spring_), io.any(sim.list_.position_at_build_);
     io(sim.list_.rebuilds_);
     io(sim.wall_history_.spring);
@@ -44,16 +54,6 @@ struct CheckpointAccess {
     } else if (has_fluid) {
       throw std::runtime_error("the checkpoint has a fluid but the case does not");
     }
-  }
-  // The saved pair list was built with the skin of the program that wrote it. Rebuilding it with this
-  // program's skin keeps every pair in contact and its spring, and the forces do not depend on when the
-  // list was built (pairs stay sorted; pairs not touching contribute nothing), so the run continues exactly.
-  template <class S>
-  static void rebuild_pair_list(S& sim) {
-    if (!sim.has_balls()) return;
-    const std::uint64_t rebuilds = sim.list_.rebuilds_;
-    sim.list_.rebuild(sim.world_);
-    sim.list_.rebuilds_ = rebuilds;  // the count is of the run's own rebuilds
   }
 };
 
@@ -92,11 +92,17 @@ struct Reader {
 
 void write_checkpoint(const std::string& path, const Simulation& sim, const std::string& protocol_state) {
   Writer w;
-  w.out.put(std::string(kMagic));
   CheckpointAccess::simulation(w, const_cast<Simulation&>(sim));  // the writer only reads
   w.out.put(sim.fluid() ? sim.fluid()->free_stream().start_s() : 0.0);
   w.out.put(protocol_state);
-  write_file_atomically(path, w.out.bytes());
+  const std::string payload = w.out.bytes();
+  BinaryOut head;
+  head.put(std::string(kMagic));
+  head.put(kFormat);
+  head.put(std::string(SHEETFLOW_VERSION));
+  head.put(static_cast<std::uint64_t>(payload.size()));
+  head.put(crc_of(payload));
+  write_file_atomically(path, head.bytes() + payload);
 }
 
 std::string read_checkpoint(const std::string& path, Simulation& sim) {
@@ -104,13 +110,36 @@ std::string read_checkpoint(const std::string& path, Simulation& sim) {
   if (!f) throw std::runtime_error(path + ": cannot open the checkpoint");
   std::ostringstream bytes;
   bytes << f.rdbuf();
-  BinaryIn in(bytes.str(), path);
-  std::string magic;
-  in.get(magic);
-  if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint of this version (" + kMagic + ")");
+  const std::string all = bytes.str();
+  BinaryIn head(all, path);
+  std::string magic, version;
+  try {
+    head.get(magic);
+  } catch (const std::runtime_error&) {
+    magic.clear();
+  }
+  if (magic == "sheetflow-checkpoint-1")
+    throw std::runtime_error(path + ": a checkpoint of an earlier sheetflow (format 1); this is sheetflow " +
+                             SHEETFLOW_VERSION + " (format 2). Continue it with the program that wrote it, or "
+                             "start the run again with --overwrite");
+  if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint (damaged or another file)");
+  const auto format = head.get<std::uint32_t>();
+  head.get(version);
+  if (format != kFormat || version != SHEETFLOW_VERSION)
+    throw std::runtime_error(path + ": written by sheetflow " + version + " (checkpoint format " +
+                             std::to_string(format) + "); this is sheetflow " + SHEETFLOW_VERSION + " (format " +
+                             std::to_string(kFormat) + "). Continue it with the program that wrote it, or start "
+                             "the run again with --overwrite");
+  const auto length = head.get<std::uint64_t>();
+  const auto crc = head.get<std::uint32_t>();
+  const std::size_t at = all.size() - head.remaining();
+  if (all.size() - at != length || crc_of(all.substr(at)) != crc)
+    throw std::runtime_error(path + ": damaged (its length or checksum does not match what it records); "
+                             "remove it to start the run again, or run with --overwrite");
+  BinaryIn in(all.substr(at), path);
   Reader r{in, path};
   CheckpointAccess::simulation(r, sim);
-  CheckpointAccess::rebuild_pair_list(sim);
+  // The pair list comes back as saved (same program, same skin): rebuilds then fall on the same steps.
   const double forcing_start = in.get<double>();
   if (FluidCoupling* fluid = sim.fluid()) fluid->start_forcing_at(forcing_start);
   std::string protocol;

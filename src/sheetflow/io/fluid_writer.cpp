@@ -11,6 +11,10 @@ namespace sheetflow {
 FluidWriter::FluidWriter(const std::string& profiles_path, const std::string& series_path)
     : profiles_(profiles_path, profiles_header()), series_(series_path, series_header()) {}
 
+FluidWriter::FluidWriter(const std::string& profiles_path, const std::string& series_path, const Sizes& saved)
+    : profiles_(profiles_path, GrowingFile::Resume{saved.profiles}),
+      series_(series_path, GrowingFile::Resume{saved.series}) {}
+
 const char* FluidWriter::profiles_header() {
   return "time_s,slab,z_m,velocity_m_per_s,concentration,concentration_uncapped,top_face_z_m,mixing_length_m,"
          "eddy_viscosity_m2_per_s,shear_stress_Pa";

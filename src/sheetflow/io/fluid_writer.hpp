@@ -15,6 +15,12 @@ namespace sheetflow {
 class FluidWriter : public Observer {
  public:
   FluidWriter(const std::string& profiles_path, const std::string& series_path);
+  // Continues the files of an interrupted run, cut back to the sizes saved with its checkpoint.
+  struct Sizes {
+    std::uint64_t profiles = 0, series = 0;
+  };
+  FluidWriter(const std::string& profiles_path, const std::string& series_path, const Sizes& saved);
+  Sizes sizes() { return {profiles_.size(), series_.size()}; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation& sim) override;
   static const char* profiles_header();

@@ -10,6 +10,9 @@ namespace sheetflow {
 
 TimeSeriesWriter::TimeSeriesWriter(std::string path) : file_(std::move(path), header()) {}
 
+TimeSeriesWriter::TimeSeriesWriter(std::string path, std::uint64_t saved_size)
+    : file_(std::move(path), GrowingFile::Resume{saved_size}) {}
+
 const char* TimeSeriesWriter::header() {
   return "time_s,step,kinetic_translational_J,kinetic_rotational_J,potential_J,total_energy_J,contacts,"
          "wall_contacts,contacts_per_mobile_body,max_overlap_over_d,max_speed_m_per_s,neighbour_rebuilds,hidden_cap_drops";

@@ -11,6 +11,9 @@ namespace sheetflow {
 class TimeSeriesWriter : public Observer {
  public:
   explicit TimeSeriesWriter(std::string path);
+  // Continues the file of an interrupted run, cut back to the size saved with its checkpoint.
+  TimeSeriesWriter(std::string path, std::uint64_t saved_size);
+  std::uint64_t size() { return file_.size(); }  // bytes so far, for a checkpoint
   void observe(const Simulation& sim) override;
   void finish(const Simulation& sim) override;
   static const char* header();

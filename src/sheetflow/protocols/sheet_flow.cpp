@@ -71,7 +71,6 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
   FluidCoupling* fluid = sim.fluid();
   if (!fluid) throw std::invalid_argument("the sheet-flow experiment needs a [fluid]");
   const auto start_wall = std::chrono::steady_clock::now();
-  auto last_checkpoint = start_wall;
   const double dt = sim.options().dt;
   const double T = s.period_s;
   double forcing_start = 0.0;
@@ -120,6 +119,7 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
   SheetFlowResult r;
   r.forcing_start_s = forcing_start;
   const std::uint64_t first_step = st.step;
+  CheckpointSchedule schedule(control.checkpoint_every, st.step);
   const std::size_t phases = s.profile_phases;
   bool stopped = false;
   while (st.step < stop_step && !stopped) {
@@ -170,12 +170,9 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
       if (progress) progress->update(sim.world().time - t0, done);
     }
     if (stopping) check_state(sim);
-    const auto now = std::chrono::steady_clock::now();
-    const bool due = output && control.checkpoint_every_s > 0.0 &&
-                     std::chrono::duration<double>(now - last_checkpoint).count() >= control.checkpoint_every_s;
-    if (control.checkpoint && (due || stopping)) {
+    if (control.checkpoint && ((output && done < total_steps && schedule.due(done)) || stopping)) {
       control.checkpoint(st);
-      last_checkpoint = now;
+      schedule.restart(done);
     }
     stopped = stopping;
   }

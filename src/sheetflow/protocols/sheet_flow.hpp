@@ -12,6 +12,7 @@
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/io/progress.hpp"
 #include "sheetflow/protocols/bed_measures.hpp"
+#include "sheetflow/protocols/checkpoint_schedule.hpp"
 
 namespace sheetflow {
 
@@ -63,12 +64,12 @@ struct SheetFlowState {
   static SheetFlowState decode(const std::string& bytes);  // throws std::runtime_error if corrupt
 };
 
-// Stopping early and checkpointing. `checkpoint` is called (at an output time) every checkpoint_every_s of
-// wall-clock time and when the run stops at stop_at_s of simulated time since it began.
+// Stopping early and checkpointing. `checkpoint` is called (at an output time) as checkpoint_every says,
+// and when the run stops at stop_at_s of simulated time since it began or on stop_requested.
 struct SheetFlowControl {
   const SheetFlowState* resume = nullptr;  // continue from this state (the Simulation restored with it)
   double stop_at_s = 0.0;                  // 0: run to the end
-  double checkpoint_every_s = 0.0;         // wall-clock seconds; 0: never (but still at a stop)
+  CheckpointEvery checkpoint_every;        // steps and/or wall-clock seconds; none: only at a stop
   std::function<void(const SheetFlowState&)> checkpoint;
   // Polled at every output time: true stops the run there with a checkpoint (SIGINT, SIGTERM).
   std::function<bool()> stop_requested;
