@@ -6,23 +6,22 @@ composites, normalised by the composites' horizontal-bed value, with the energet
 (Bailard & Inman 1981; paper eq. 4.1). figure5: the phase-averaged transport rate q over the first half
 cycle on the horizontal bed, both shapes. Each figure has its table (CSV) beside it.
 
+Reads each run's summary.json, flux.csv and cycles.csv (docs/PLOTS.md). Prints "plot: PATH" per figure.
+
 Usage: python3 tools/king_report.py [-o OUT_DIR] RUN_DIR...
 """
 import json
 import os
 import sys
 
-import matplotlib
+from sheetflow_csv import BLACK, ONE_COLUMN, SHAPE_COLOUR, read_csv, result_path, save_figure, use_style
 
-matplotlib.use("Agg")
+use_style()
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from sheetflow_csv import read_csv, save_figure  # noqa: E402
 
 TAN_PHI = 0.63
-
-
-
+MARKER = {"spheres": "o", "composites": "s"}
 
 def load(run):
     with open(os.path.join(run, "summary.json")) as f:
@@ -43,55 +42,95 @@ def figure4(runs, out):
         for shape, slope, q, sd, n, run in sorted(rows):
             norm = q / ref if ref else float("nan")
             f.write(f"{shape},{slope},{q},{sd if sd is not None else 'nan'},{n},{norm},{1 + slope / TAN_PHI},{run}\n")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
-    for shape, marker in (("spheres", "o"), ("composites", "s")):
-        pts = sorted((r[1], r[2], r[3]) for r in rows if r[0] == shape)
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.4, 3.6))
+    slopes = [r[1] for r in rows]
+    xs = np.linspace(min(slopes + [-0.12]) - 0.01, max(slopes + [0.18]) + 0.01, 50)
+    ax.plot(xs, 1 + xs / TAN_PHI, color=BLACK, ls="--", lw=1,
+            label="energetics: 1 + tan β / tan φ, tan φ = 0.63")
+    for shape in ("spheres", "composites"):
+        pts = sorted((r[1], r[2], r[3], r[4]) for r in rows if r[0] == shape)
         if not pts or not ref:
             continue
         x = np.array([p[0] for p in pts])
         y = np.array([p[1] for p in pts]) / ref
         e = np.array([p[2] if p[2] is not None else 0.0 for p in pts]) / abs(ref)
-        ax.errorbar(x, y, yerr=e, fmt=marker, capsize=3, label=shape)
-    xs = np.linspace(-0.12, 0.18, 50)
-    ax.plot(xs, 1 + xs / TAN_PHI, "k--", lw=1, label="1 + tan β / 0.63")
-    ax.set_xlabel("bed slope tan β")
-    ax.set_ylabel("Q / Q(composites, flat bed)")
-    ax.grid(alpha=0.3)
-    ax.legend(frameon=False)
-    ax.set_title("net transport per half cycle against bed slope (paper figure 4)")
-    save_figure(fig, os.path.join(out, "figure4.png"))
+        ns = sorted({p[3] for p in pts})
+        n = f"{ns[0]} half cycle{'s' if ns[0] != 1 else ''}" if len(ns) == 1 else f"{ns[0]}–{ns[-1]} half cycles"
+        ax.errorbar(x, y, yerr=e, fmt=MARKER.get(shape, "D"), color=SHAPE_COLOUR.get(shape), ms=5, capsize=3,
+                    label=f"{shape} ({n} per slope)")
+    if not ref:
+        ax.text(0.5, 0.5, "no composites run on the flat bed (tan β = 0):\nnothing to normalise by",
+                ha="center", va="center", transform=ax.transAxes)
+    ax.axhline(1, color="0.5", lw=0.5)
+    ax.axvline(0, color="0.5", lw=0.5)
+    ax.set_xlabel("bed slope tan β (–; > 0: down-slope towards +x)")
+    ax.set_ylabel("$Q\\,/\\,Q_{\\mathrm{composites}}(\\tan\\beta = 0)$")
+    ax.legend(loc="upper left", fontsize=7)
+    return save_figure(fig, os.path.join(out, "figure4.png"),
+                       title="Net transport of the first half cycle against bed slope (mean ± 1 sd; cf. paper "
+                             "figure 4)")
 
 
 def figure5(runs, out, bins=50):
     grid = (np.arange(bins) + 0.5) / bins * 0.5
-    curves = {}
+    curves, spread, free_stream = {}, {}, None
     for s in runs:
         if s["bed_slope"] != 0.0:
             continue
-        flux = read_csv(text_columns=True, path=os.path.join(s["run"], "flux.csv"))
-        cycles = read_csv(text_columns=True, path=os.path.join(s["run"], "cycles.csv"))
+        flux = read_csv(text_columns=True, path=result_path(s["run"], "flux.csv"))
+        cycles = read_csv(text_columns=True, path=result_path(s["run"], "cycles.csv"))
         periods = sorted({int(c["period"]) for c in cycles if int(c["scored"]) == 1 and c["part"] == "period"})
         per = []
         for p in periods:
             m = (flux["phase"] >= p) & (flux["phase"] < p + 0.5)
             if m.sum() > 2:
                 per.append(np.interp(grid, flux["phase"][m] - p, flux["transport_rate_m2_per_s"][m]))
+                if free_stream is None:
+                    free_stream = np.interp(grid, flux["phase"][m] - p, flux["free_stream_m_per_s"][m])
         if per:
             curves[s["shape"]] = np.mean(per, axis=0)
+            spread[s["shape"]] = per
     with open(os.path.join(out, "figure5.csv"), "w") as f:
         names = sorted(curves)
         f.write("phase," + ",".join(f"{n}_transport_rate_m2_per_s" for n in names) + "\n")
         for i, ph in enumerate(grid):
             f.write(f"{ph}," + ",".join(str(curves[n][i]) for n in names) + "\n")
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.4, 3.4))
+    right = ax.twinx()
+    right.grid(False)
+    if free_stream is not None:
+        right.plot(grid, free_stream, color="0.6", lw=0.8, ls=":", label="free stream $U_\\infty$ (right axis)")
+    right.set_ylabel("$U_\\infty$ (m/s)", color="0.4")
+    right.tick_params(axis="y", colors="0.4")
     for name, c in sorted(curves.items()):
-        ax.plot(grid, 1e4 * c, label=name)
-    ax.set_xlabel("phase t/T")
-    ax.set_ylabel("q (cm²/s)")
-    ax.grid(alpha=0.3)
-    ax.legend(frameon=False)
-    ax.set_title("phase-averaged transport rate, flat bed (paper figure 5)")
-    save_figure(fig, os.path.join(out, "figure5.png"))
+        colour = SHAPE_COLOUR.get(name)
+        k = len(spread[name])
+        ax.plot(grid, 1e4 * c, color=colour, label=f"{name} ({f'mean of {k} periods' if k > 1 else '1 period'})")
+        if len(spread[name]) > 1:
+            sd = np.std(spread[name], axis=0, ddof=1)
+            ax.fill_between(grid, 1e4 * (c - sd), 1e4 * (c + sd), color=colour, alpha=0.2, lw=0)
+    ax.axhline(0, color="0.5", lw=0.5)
+    ax.set_xlim(0, 0.5)
+    ax.set_xlabel("phase t/T (first half cycle, $U_\\infty \\geq 0$)")
+    ax.set_ylabel("transport rate q (cm$^2$/s)")
+    lo, hi = ax.get_ylim()
+    hi += 0.3 * (hi - lo)  # room for the legend
+    ax.set_ylim(lo, hi)
+    if free_stream is not None and hi > 0:
+        top = 1.05 * max(free_stream.max(), 1e-9)
+        right.set_ylim(top * lo / hi, top)  # the zeros of both axes at the same height
+    ax.tick_params(right=False)
+    ax.set_zorder(right.get_zorder() + 1)
+    ax.patch.set_visible(False)
+    handles = ax.get_legend_handles_labels()
+    extra = right.get_legend_handles_labels()
+    ax.legend(handles[0] + extra[0], handles[1] + extra[1], loc="upper left", fontsize=7)
+    if not curves:
+        ax.text(0.5, 0.5, "no flat-bed run (tan β = 0) with a scored period", ha="center", va="center",
+                transform=ax.transAxes)
+    return save_figure(fig, os.path.join(out, "figure5.png"),
+                       title="Phase-averaged transport rate over the first half cycle, flat bed (shading: ± 1 sd "
+                             "over periods; cf. paper figure 5)")
 
 
 def main():
@@ -103,9 +142,8 @@ def main():
         sys.exit(__doc__)
     os.makedirs(out, exist_ok=True)
     runs = [load(r) for r in argv]
-    figure4(runs, out)
-    figure5(runs, out)
-    print("plot:", os.path.join(out, "figure4.png"), os.path.join(out, "figure5.png"))
+    for figure in (figure4(runs, out), figure5(runs, out)):
+        print("plot:", figure)
 
 
 if __name__ == "__main__":

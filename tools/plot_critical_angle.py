@@ -1,60 +1,119 @@
 #!/usr/bin/env python3
-"""figure3.png of a critical-angle run: critical angle (mean +- sd) against Corey shape factor.
+"""figure3.png of a critical-angle run (`sheetflow critical-angle`; docs/PLOTS.md), in the manner of the
+paper's figure 3: the critical angle of the tilted bed against the Corey shape factor c/sqrt(ab) of the grain,
+each repeat as a small symbol, the mean ± 1 sample standard deviation over the repeats of a shape as a large
+one (composites joined per R2/R1 series, spheres apart), the angle of repose likewise where it was measured,
+and the paper's two values for reference. Repeats in which the bed never failed are left out of the means
+(as in summary.json) and counted in the legend.
 
-Reads RUN_DIR/summary.json (written by `sheetflow critical-angle`), in the style of the paper's figure 3:
-composites as filled symbols per R2/R1 series, spheres marked separately, the paper's values for
-reference. Usage: python3 tools/plot_critical_angle.py RUN_DIR
+Reads critical_angle.csv (one row per repeat) or, for a sweep that has not finished, the rows of the repeats
+done so far (repeats/*.csv). Usage: python3 tools/plot_critical_angle.py RUN_DIR
 """
-import json
+import glob
 import os
 import sys
 
-import matplotlib
+from sheetflow_csv import BLACK, CYCLE, ONE_COLUMN, note, read_csv, run_title, save_figure, use_style
 
-matplotlib.use("Agg")
+use_style()
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 # Calantoni, Holland & Drake (2004), section 3a: spheres 26 deg, beach-sand composite (R2/R1 = 1/2,
 # gamma2 = 5pi/8, Corey 0.881) 32.9 deg.
-PAPER = [(1.0, 26.0, "paper: spheres"), (0.8807, 32.9, "paper: beach-sand composite")]
+PAPER = [(1.0, 26.0), (0.8807, 32.9)]
+MARKERS = ["s", "^", "D", "v", "P"]
+
+
+def repeat_rows(run):
+    """All repeats as a record array, and whether the sweep has finished (critical_angle.csv written)."""
+    path = os.path.join(run, "critical_angle.csv")
+    if os.path.isfile(path):
+        return read_csv(path), True
+    parts = [read_csv(p) for p in sorted(glob.glob(os.path.join(run, "repeats", "*.csv")))
+             if not p.endswith(".holds.csv")]
+    parts = [p for p in parts if p.size]
+    return (np.concatenate(parts) if parts else np.zeros(0)), False
+
+
+def stats(values):
+    v = np.asarray([x for x in values if np.isfinite(x)])
+    if v.size == 0:
+        return None, None, 0
+    return v.mean(), (v.std(ddof=1) if v.size > 1 else 0.0), v.size
 
 
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     run = sys.argv[1]
-    with open(os.path.join(run, "summary.json")) as f:
-        shapes = json.load(f)["shapes"]
-    fig, ax = plt.subplots(figsize=(6.0, 4.5))
-    series = {}
-    for s in shapes:
-        c = s["critical_angle_deg"]
-        if c["mean"] is None:
-            continue
-        sd = c["sd"] if c["sd"] is not None else 0.0
-        if s["sphere"]:
-            ax.errorbar([s["corey"]], [c["mean"]], yerr=[sd], fmt="o", mfc="white", mec="k", ecolor="k",
-                        ms=8, capsize=3, label=f"spheres (n = {c['n']})", zorder=3)
+    rows, finished = repeat_rows(run)
+    if rows.size == 0:
+        sys.exit(f"plot_critical_angle.py: {run} holds no critical_angle.csv and no finished repeat in repeats/")
+    shapes = sorted({(float(r["r2_over_r1"]), float(r["gamma2_rad"])) for r in rows})
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.55, 4.0))
+    series, spheres, unfailed = {}, None, 0
+    for ratio, gamma in shapes:
+        sel = rows[(rows["r2_over_r1"] == ratio) & (rows["gamma2_rad"] == gamma)]
+        failed = sel["failed"] == 1
+        unfailed += int((~failed).sum())
+        crit, repose = sel["critical_angle_deg"][failed], sel["repose_angle_deg"]
+        entry = (float(sel["corey"][0]), stats(crit), stats(repose), crit, repose, float(sel["gamma2_over_pi"][0]))
+        if gamma == 0.0:
+            spheres = entry
         else:
-            series.setdefault(s["r2_over_r1"], []).append((s["corey"], c["mean"], sd, s["gamma2_over_pi"]))
-    markers = ["s", "^", "D", "v"]
+            series.setdefault(ratio, []).append(entry)
+
+    dodge = 0.004  # repose symbols sit this far right of the critical ones (the axis is inverted) not to hide them
+
+    def count(ns):
+        return f"n = {ns[0]}" if min(ns) == max(ns) else f"n = {min(ns)}–{max(ns)}"
+
+    def draw(points, colour, marker, label, joined):
+        x = np.array([p[0] for p in points])
+        for xi, p in zip(x, points):
+            ax.plot(np.full(len(p[3]), xi), p[3], marker, color=colour, ms=3, mfc="none", mew=0.6, alpha=0.7)
+        ok = [(xi, p[1]) for xi, p in zip(x, points) if p[1][0] is not None]
+        if ok:
+            ax.errorbar([o[0] for o in ok], [o[1][0] for o in ok], yerr=[o[1][1] for o in ok],
+                        fmt=marker + ("-" if joined else ""), color=colour, ms=6, capsize=3, lw=0.9,
+                        label=f"{label}: critical angle ({count([o[1][2] for o in ok])})", zorder=3)
+        rp = [(xi - dodge, p[2]) for xi, p in zip(x, points) if p[2][0] is not None]
+        if rp:
+            ax.errorbar([o[0] for o in rp], [o[1][0] for o in rp], yerr=[o[1][1] for o in rp],
+                        fmt=marker + ("--" if joined else ""), color=colour, mfc="white", ms=5, capsize=2, lw=0.8,
+                        label=f"{label}: angle of repose ({count([o[1][2] for o in rp])})", zorder=3)
+
     for i, (ratio, pts) in enumerate(sorted(series.items())):
         pts.sort()
-        ax.errorbar([p[0] for p in pts], [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=markers[i % 4] + "-",
-                    ms=6, capsize=3, lw=0.8, label=f"composites, R2/R1 = {ratio:g}")
-        for x, y, _, g in pts:
-            ax.annotate(f"{8 * g:.0f}π/8", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
-    for x, y, label in PAPER:
-        ax.plot([x], [y], "x", color="tab:red", ms=8, mew=1.5, label=label)
-    ax.set_xlabel("Corey shape factor c/√(ab)")
-    ax.set_ylabel("critical angle (°)")
-    ax.invert_xaxis()
-    ax.grid(alpha=0.3)
-    ax.legend(frameon=False, fontsize=8)
-    ax.set_title("Critical angle of a tilted bed against grain shape (mean ± 1 sd)", fontsize=10)
-    fig.tight_layout()
-    out = os.path.join(run, "figure3.png")
-    fig.savefig(out, dpi=150)
+        draw(pts, CYCLE[(i + 1) % len(CYCLE)], MARKERS[i % len(MARKERS)], f"composites, $R_2/R_1$ = {ratio:g}", True)
+    if spheres:
+        draw([spheres], CYCLE[0], "o", "spheres", False)
+    ax.plot([p[0] for p in PAPER], [p[1] for p in PAPER], "*", color=BLACK, ms=9,
+            label="Calantoni et al. (2004)", zorder=2)
+    ax.set_xlabel("Corey shape factor $c/\\sqrt{ab}$ (–)")
+    ax.set_ylabel("angle (°)")
+    lo, hi = ax.get_xlim()
+    ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, 0.8807) - 0.01)  # inverted: spheres (1) on the left
+    ylo, yhi = ax.get_ylim()
+    ax.set_ylim(ylo, yhi + 0.35 * (yhi - ylo))  # room for the legend
+    ax.legend(loc="upper left", fontsize=7, ncol=1)
+    # The shapes' gamma2 on a top axis (one R2/R1 series; with several, the legend tells them apart).
+    if len(series) == 1:
+        pts = next(iter(series.values()))
+        top = ax.secondary_xaxis("top")
+        top.set_xticks([p[0] for p in pts], [f"{8 * p[5]:.0f}π/8" for p in pts])
+        top.tick_params(direction="in", labelsize=7)
+        top.set_xlabel(f"$\\gamma_2$ of the composites ($R_2/R_1$ = {next(iter(series)):g})", fontsize=8)
+        ax.tick_params(top=False)
+    what = "large symbols: mean ± 1 sd over the repeats; small: each repeat"
+    if unfailed:
+        what += f"; {unfailed} repeat{'s' if unfailed > 1 else ''} that never failed left out"
+    title = f"{run_title(run)}\nCritical angle and angle of repose of a tilted bed against grain shape ({what})"
+    if not finished:
+        title += f"\nUnfinished sweep: {rows.size} repeat{'s' if rows.size != 1 else ''} done so far"
+        note(f"{run}: no critical_angle.csv yet; drawing the {rows.size} finished repeats in repeats/")
+    out = save_figure(fig, os.path.join(run, "figure3.png"), title=title)
     print("plot:", out)
 
 

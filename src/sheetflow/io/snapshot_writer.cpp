@@ -1,6 +1,7 @@
 // HDF5 snapshots of a run (layout: docs/OUTPUTS.md) and their XDMF description for ParaView.
 #include "sheetflow/io/snapshot_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -210,6 +211,7 @@ SnapshotWriter::SnapshotWriter(std::string path, const Simulation& sim, const Sn
       for (hsize_t k = 0; k < resume.frames; ++k) {
         h5::read_frame(src.get(), g.type, k, buffer.data());
         h5::write_frame(file_->sets[s].get(), g.type, k, buffer.data());
+        if (s == 0) times_.push_back(*reinterpret_cast<const double*>(buffer.data()));
       }
     }
     frames_ = resume.frames;
@@ -225,11 +227,12 @@ SnapshotWriter::~SnapshotWriter() = default;
 
 void SnapshotWriter::observe(const Simulation& sim) {
   const double t = sim.world().time;
-  // A frame is due at every multiple of the interval; times are whole steps, so within half a step counts.
-  const double half_step = 0.5 * sim.options().dt;
-  if (t + half_step < next_time_s_) return;
+  // A frame is due at every multiple of the interval. Output times are whole steps, a little off the
+  // multiples: one within a thousandth of the interval (or half a step) before a multiple counts as on it.
+  const double slack = std::max(0.5 * sim.options().dt, 1e-3 * interval_s_);
+  if (t + slack < next_time_s_) return;
   write(sim);
-  next_time_s_ = (std::floor((t + half_step) / interval_s_) + 1.0) * interval_s_;
+  next_time_s_ = (std::floor((t + slack) / interval_s_) + 1.0) * interval_s_;
 }
 
 void SnapshotWriter::write(const Simulation& sim) {
@@ -274,34 +277,36 @@ void SnapshotWriter::write(const Simulation& sim) {
   for (std::size_t s = 0; s < growing_sets().size(); ++s)
     if (file_->sets[s]) h5::write_frame(file_->sets[s].get(), growing_sets()[s].type, frames_, data[s]);
   ++frames_;
+  times_.push_back(time);
   flush_file(*file_);
 }
 
+namespace {
+std::string xdmf_of(const std::string& h5_path) {
+  return (std::filesystem::path(h5_path).parent_path() / "snapshots.xdmf").string();
+}
+}  // namespace
+
 void SnapshotWriter::flush() {
-  if (file_) flush_file(*file_);
+  if (!file_) return;
+  flush_file(*file_);
+  write_snapshot_xdmf(partial_of(path_), xdmf_of(path_), times_, file_->balls);
 }
 
 void SnapshotWriter::finish(const Simulation& sim) {
   if (!file_) return;
   write(sim);  // the final state (nothing if this step is already a frame)
+  const std::size_t balls = file_->balls;
   file_.reset();
   const std::string partial = partial_of(path_);
   if (std::rename(partial.c_str(), path_.c_str()) != 0)
     throw std::runtime_error("cannot rename " + partial + " to " + path_);
-  write_snapshot_xdmf(path_, std::filesystem::path(path_).replace_extension(".xdmf").string());
+  write_snapshot_xdmf(path_, xdmf_of(path_), times_, balls);
 }
 
-void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path) {
-  h5::silence_library_errors();
-  h5::Handle file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open " + h5_path);
-  h5::Handle time_set(H5Dopen2(file.get(), "time", H5P_DEFAULT), H5Dclose, h5_path + ": no dataset time");
-  const hsize_t frames = h5::shape(time_set.get())[0];
-  std::vector<double> times(frames);
-  if (frames > 0)
-    h5::check(H5Dread(time_set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, times.data()),
-              "cannot read " + h5_path + ":/time");
-  h5::Handle radius(H5Dopen2(file.get(), "balls/radius", H5P_DEFAULT), H5Dclose, h5_path + ": no balls/radius");
-  const hsize_t n = h5::shape(radius.get())[0];
+void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<double>& times,
+                         std::size_t balls) {
+  const std::size_t frames = times.size(), n = balls;
   // Relative: the folder can be moved or copied.
   const std::string h5 = std::filesystem::path(h5_path).filename().string();
   auto fixed = [&](const std::string& set, const char* type, int precision) {

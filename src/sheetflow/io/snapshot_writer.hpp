@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sheetflow/engine/observer.hpp"
 
@@ -39,7 +40,9 @@ class SnapshotWriter final : public Observer {
 
   void observe(const Simulation& sim) override;  // writes a frame if one is due
   void finish(const Simulation& sim) override;   // a last frame (unless just written), rename, XDMF
-  void flush();                                   // to disk, before a checkpoint records resume_state()
+  // To disk, before a checkpoint records resume_state(); also writes snapshots.xdmf for the frames so far
+  // (pointing at the .partial), so that an unfinished run can be opened in ParaView.
+  void flush();
   Resume resume_state() const { return {frames_, next_time_s_}; }
   std::uint64_t frames() const { return frames_; }
   const std::string& path() const { return path_; }
@@ -52,11 +55,13 @@ class SnapshotWriter final : public Observer {
   double interval_s_;
   double next_time_s_ = 0.0;
   std::uint64_t frames_ = 0, last_step_ = ~std::uint64_t{0};
+  std::vector<double> times_;  // of the frames written, s
   std::unique_ptr<File> file_;
 };
 
-// Writes `<dir>/snapshots.xdmf` (atomically) describing snapshots.h5 in that folder for ParaView: a temporal
-// collection of point sets, one point per ball, with radius, velocity, body, shape and fixed as fields.
-void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path);
+// Writes `xdmf_path` (atomically) describing the snapshot file `h5_path` (in the same folder) for ParaView: a
+// temporal collection of point sets, one point per ball, with radius, velocity, body, shape and fixed as fields.
+void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<double>& times_s,
+                         std::size_t balls);
 
 }  // namespace sheetflow
