@@ -152,7 +152,7 @@ TEST(SheetFlowCommand, ACorruptCheckpointIsRefusedNamingIt) {
   const RunResult r = sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("checkpoint.bin"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("truncated or corrupt"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
   // --overwrite starts again from the beginning.
   EXPECT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot --overwrite case.toml").exit_code, 0);
 }

@@ -59,6 +59,12 @@ std::filesystem::path prepare_run_folder(const std::string& dir, const std::stri
       if (replaced_other) *replaced_other = true;
     }
   }
+  // Left by a run killed while writing (a whole-file replacement, or a snapshot file being rebuilt on
+  // resume): never results. One run writes a folder at a time.
+  for (const auto& e : fs::directory_iterator(p, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos || name.ends_with(".partial.resume")) fs::remove(e.path(), ec);
+  }
   try {
     write_text_atomically(previous, resolved);
   } catch (const std::runtime_error& e) {

@@ -12,6 +12,7 @@
 
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/io/atomic_file.hpp"
+#include "sheetflow/io/fault_injection.hpp"
 #include "sheetflow/io/hdf5_handle.hpp"
 
 namespace sheetflow {
@@ -274,8 +275,10 @@ void SnapshotWriter::write(const Simulation& sim) {
   }
   const void* data[] = {&time, &step, p.data(), q.data(), v.data(), om.data(), bp.data(), bv.data(),
                         u.data(), c.data(), nut.data(), &u_inf};
-  for (std::size_t s = 0; s < growing_sets().size(); ++s)
+  for (std::size_t s = 0; s < growing_sets().size(); ++s) {
+    if (s == growing_sets().size() / 2) kill_point("snapshot-frame");  // crash-safety tests
     if (file_->sets[s]) h5::write_frame(file_->sets[s].get(), growing_sets()[s].type, frames_, data[s]);
+  }
   ++frames_;
   times_.push_back(time);
   flush_file(*file_);
@@ -295,7 +298,9 @@ void SnapshotWriter::flush() {
 
 void SnapshotWriter::finish(const Simulation& sim) {
   if (!file_) return;
-  write(sim);  // the final state (nothing if this step is already a frame)
+  // The final state, unless a frame was written within a thousandth of the interval before it.
+  const double slack = std::max(0.5 * sim.options().dt, 1e-3 * interval_s_);
+  if (times_.empty() || sim.world().time - times_.back() > slack) write(sim);
   const std::size_t balls = file_->balls;
   file_.reset();
   const std::string partial = partial_of(path_);
