@@ -23,12 +23,12 @@ using testing::TempFolder;
 using testing::write_text;
 
 // Forty two-ball grains falling onto a rough base in a small periodic box: contacts, rotation, springs.
-std::string tiny_dry_run() {
+std::string tiny_dry_run(double duration_s = 0.1) {
   return "[domain]\nlength_x_m = 0.006\nlength_y_m = 0.006\nheight_m = 0.02\n"
          "[fixed_layer]\nball_diameter_m = 0.001\n"
          "[[grains]]\ncount = 40\nshape = \"composite\"\nr2_over_r1 = 0.5\ngamma2 = \"0.625pi\"\n"
          "diameter_m = 0.001\nplacement = \"random\"\nz_min_m = 0.0012\nz_max_m = 0.008\n"
-         "[time]\nduration_s = 0.1\n[output]\ninterval_s = 0.002\nsnapshot_interval_s = 0.01\n";
+         "[time]\nduration_s = " + std::to_string(duration_s) + "\n[output]\ninterval_s = 0.002\nsnapshot_interval_s = 0.01\n";
 }
 
 std::string tiny_sheet_flow() {
@@ -162,10 +162,10 @@ TEST(Resume, ARunKilledHalfWayThroughASnapshotFrameResumesWithEveryFrameWhole) {
 
 TEST(Resume, ARunKilledAtRandomMomentsAndResumedEndsAsIfNeverStopped) {
   TempFolder tmp;
-  write_text(tmp.path() / "case.toml", tiny_dry_run());
+  write_text(tmp.path() / "case.toml", tiny_dry_run(0.4));
   ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml -o whole").exit_code, 0);
   std::mt19937 rng(20261214);
-  std::uniform_int_distribution<int> delay_ms(300, 1500);
+  std::uniform_int_distribution<int> delay_ms(200, 800);
   const std::string bin = SHEETFLOW_BINARY;
   for (int k = 0; k < 4; ++k) {
     const std::string start = k == 0 ? "run -q case.toml -o parts --checkpoint-steps 1500" : "resume -q parts";
