@@ -96,7 +96,7 @@ def main():
     lo, hi = ax.get_xlim()
     ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, 0.8807) - 0.01)  # inverted: spheres (1) on the left
     ylo, yhi = ax.get_ylim()
-    ax.set_ylim(ylo, yhi + 0.35 * (yhi - ylo))  # room for the legend
+    ax.set_ylim(ylo - 0.05 * (yhi - ylo), yhi + 0.35 * (yhi - ylo))  # room for the legend above
     ax.legend(loc="upper left", fontsize=7, ncol=1)
     # The shapes' gamma2 on a top axis (one R2/R1 series; with several, the legend tells them apart).
     if len(series) == 1:
@@ -109,7 +109,9 @@ def main():
     what = "large symbols: mean ± 1 sd over the repeats; small: each repeat"
     if unfailed:
         what += f"; {unfailed} repeat{'s' if unfailed > 1 else ''} that never failed left out"
-    title = f"{run_title(run)}\nCritical angle and angle of repose of a tilted bed against grain shape ({what})"
+    repose = np.any(np.isfinite(rows["repose_angle_deg"]))
+    measured = "Critical angle and angle of repose" if repose else "Critical angle"
+    title = f"{run_title(run)}\n{measured} of a tilted bed against grain shape ({what})"
     if not finished:
         title += f"\nUnfinished sweep: {rows.size} repeat{'s' if rows.size != 1 else ''} done so far"
         note(f"{run}: no critical_angle.csv yet; drawing the {rows.size} finished repeats in repeats/")

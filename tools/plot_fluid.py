@@ -95,7 +95,7 @@ def plot_fluid(run):
             ax[1, 2].semilogx(nu[keep], 1e3 * p["top_face_z_m"][keep], color=col)
         ax[1, 0].set_xlabel("fluid velocity u (m/s)")
         if grains:
-            ax[1, 1].set_xlabel("solid concentration c (–, as coupled)")
+            ax[1, 1].set_xlabel("solid concentration c (–)")
             ax[1, 1].set_xlim(left=0)
         else:
             ax[1, 1].set_xlabel("shear stress $\\tau$ (Pa)")

@@ -97,8 +97,13 @@ def plot_bed(run, path):
         lo = np.array([state["x_m"].min(), state["y_m"].min(), 0.0])
         hi = np.array([state["x_m"].max(), state["y_m"].max(), state["z_m"].max()])
     length_x = hi[0] - lo[0]
-    # A vertical cut at mid-span: each ball shows its cross-section with the plane y = y_mid (periodic in y).
+    # A vertical cut near mid-span: each ball shows its cross-section with the plane y = y_mid (periodic in y).
+    # The plane goes through the centres of the row of fixed balls nearest mid-span, so that the base shows whole
+    # (a plane between two rows would miss them).
     y_mid = 0.5 * (lo[1] + hi[1])
+    if np.any(state["frozen"] == 1):
+        fixed_y = state["y_m"][state["frozen"] == 1]
+        y_mid = fixed_y[np.argmin(np.abs(fixed_y - y_mid))]
     length_y = hi[1] - lo[1]
     speed = np.sqrt(state["vx_m_per_s"] ** 2 + state["vy_m_per_s"] ** 2 + state["vz_m_per_s"] ** 2)
     fixed, mobile, mobile_speed, top = [], [], [], 0.0
@@ -126,6 +131,7 @@ def plot_bed(run, path):
     if mobile:
         pc = PatchCollection(mobile, cmap="viridis", edgecolor="k", linewidth=0.25)
         pc.set_array(np.array(mobile_speed))
+        pc.set_clim(0, max(max(mobile_speed), 1e-12))
         ax.add_collection(pc)
         from mpl_toolkits.axes_grid1 import make_axes_locatable
 

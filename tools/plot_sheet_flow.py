@@ -180,7 +180,7 @@ def plot_profiles(run):
         a.set_ylim(0, zoom)
     ax[0].set_xlabel("fluid velocity u (m/s)")
     ax[1].set_xlabel("grain velocity $u_s$ (m/s)")
-    ax[2].set_xlabel("solid concentration c (–, as coupled)")
+    ax[2].set_xlabel("solid concentration c (–)")
     ax[2].set_xlim(left=0)
     for a in ax:
         a.axvline(0, color="0.4", lw=0.5)
@@ -189,10 +189,8 @@ def plot_profiles(run):
     sm = plt.cm.ScalarMappable(cmap=plt.matplotlib.colors.ListedColormap(cmap(np.linspace(0, 0.9, 256))),
                                norm=plt.Normalize(0, 1))
     fig.colorbar(sm, ax=list(ax), label="phase t/T", fraction=0.03, pad=0.02)
-    ax[2].plot([], [], color="0.3", ls="-", label="first half ($U_\\infty \\geq 0$)")
-    ax[2].plot([], [], color="0.3", ls="--", label="second half")
-    ax[2].legend(loc="upper right", fontsize=7, handlelength=2.2)
-    what = f"averaged over {n_periods} period{'s' if n_periods != 1 else ''}"
+    what = (f"averaged over {n_periods} period{'s' if n_periods != 1 else ''}; solid: first half cycle "
+            "(U∞ ≥ 0), dashed: second")
     if is_partial(path):
         what += f"; unfinished run: up to t = {prof['time_s'].max():.3g} s"
     return save_figure(fig, os.path.join(run, "profiles.png"),

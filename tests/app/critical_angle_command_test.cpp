@@ -2,6 +2,7 @@
 // keeps the finished repeats instead of running them again.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -73,6 +74,44 @@ TEST(CriticalAngleCommand, ARerunKeepsFinishedRepeatsAndRunsOnlyTheMissingOnes) 
   EXPECT_NE(again.err.find("4 repeats (2 shapes), 1 to run"), std::string::npos) << again.err;
   EXPECT_EQ(testing::read_text(repeats / "ratio0.5_gamma0pi_seed5.csv"), kept);
   EXPECT_TRUE(fs::exists(repeats / "ratio0.5_gamma0.625pi_seed6.csv"));
+}
+
+// critical_angle.csv without its last column (wall_s: the wall-clock time of the repeat).
+std::string without_wall_time(const std::string& csv) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < csv.size()) {
+    const std::size_t end = csv.find('\n', at);
+    const std::string line = csv.substr(at, end - at);
+    out += line.substr(0, line.rfind(',')) + "\n";
+    at = end == std::string::npos ? csv.size() : end + 1;
+  }
+  return out;
+}
+
+TEST(CriticalAngleCommand, ASweepKilledInsideARepeatContinuesItFromItsCheckpointAndEndsAsOneUninterruptedSweep) {
+  testing::TempFolder tmp;
+  testing::write_text(tmp.path() / "case.toml", kTinyCase);
+  ASSERT_EQ(testing::sheetflow_in(tmp.path(), "critical-angle -q --no-plot case.toml -o whole").exit_code, 0);
+  // A checkpoint at every chance (99 in the settling, then one after every hold); killed half-way through
+  // writing the third repeat's 103rd, in its tilt.
+  const std::string cmd = "cd '" + tmp.path().string() +
+                          "' && SHEETFLOW_KILL_AT='atomic-write ratio0.5_gamma0.625pi_seed5.checkpoint.bin:103' '" +
+                          SHEETFLOW_BINARY + "' critical-angle -q --no-plot case.toml -o parts --checkpoint-steps 1" +
+                          " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFSIGNALED(status) || WEXITSTATUS(status) == 128 + 9) << "status " << status;
+  const fs::path repeats = tmp.path() / "parts" / "repeats";
+  ASSERT_TRUE(fs::exists(repeats / "ratio0.5_gamma0.625pi_seed5.checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(repeats / "ratio0.5_gamma0.625pi_seed5.csv"));
+  const testing::RunResult r = testing::sheetflow_in(tmp.path(), "resume --no-plot parts");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ratio0.5_gamma0.625pi_seed5] continuing from"), std::string::npos) << r.err;
+  EXPECT_EQ(without_wall_time(testing::read_text(tmp.path() / "parts" / "critical_angle.csv")),
+            without_wall_time(testing::read_text(tmp.path() / "whole" / "critical_angle.csv")));
+  for (const char* f : {"ratio0.5_gamma0.625pi_seed5.holds.csv", "ratio0.5_gamma0.625pi_seed6.holds.csv"})
+    EXPECT_EQ(testing::read_text(repeats / f), testing::read_text(tmp.path() / "whole" / "repeats" / f)) << f;
+  EXPECT_FALSE(fs::exists(repeats / "ratio0.5_gamma0.625pi_seed5.checkpoint.bin")) << "a finished repeat keeps none";
 }
 
 TEST(CriticalAngleCommand, OverwritingADifferentCaseDropsItsRepeats) {

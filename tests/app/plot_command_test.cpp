@@ -78,8 +78,8 @@ bool listed(const RunResult& r, const fs::path& figure) {
 // Runs python code with the scripts' interpreter (files written by h5py); true on success.
 bool python(const fs::path& dir, const std::string& code) {
   write_text(dir / ".make.py", code);
-  const std::string cmd = "'" + app::plot_python() + "' '" + (dir / ".make.py").string() + "' >'" +
-                          (dir / ".make.txt").string() + "' 2>&1";
+  const std::string cmd =
+      "'" + app::plot_python() + "' '" + (dir / ".make.py").string() + "' >'" + (dir / ".make.txt").string() + "' 2>&1";
   const bool ok = std::system(cmd.c_str()) == 0;
   if (!ok) ADD_FAILURE() << read_text(dir / ".make.txt");
   fs::remove(dir / ".make.py");
@@ -118,8 +118,9 @@ std::string repeat_row(double gamma2_over_pi, std::uint64_t seed, double critica
   row.failure_deg = critical_deg + 0.1;
   row.repose_deg = critical_deg - 4.0;
   row.failed = true;
-  const CompositeShape shape = gamma2_over_pi == 0.0 ? CompositeShape::sphere(0.0025)
-                                                     : CompositeShape::with_equivalent_diameter(0.005, 0.5, row.gamma2_rad);
+  const CompositeShape shape = gamma2_over_pi == 0.0
+                                   ? CompositeShape::sphere(0.0025)
+                                   : CompositeShape::with_equivalent_diameter(0.005, 0.5, row.gamma2_rad);
   row.d_n_m = shape.equivalent_diameter();
   row.factors = shape.shape_factors();
   row.holds = 250;
@@ -131,7 +132,8 @@ std::string repeat_row(double gamma2_over_pi, std::uint64_t seed, double critica
 std::string snapshot_maker(const std::string& file, bool with_fluid) {
   std::string code = R"(import h5py, numpy as np
 F, B, N, S = 3, 3, 4, 5
-with h5py.File(")" + file + R"(", "w", libver="latest") as f:
+with h5py.File(")" + file +
+                     R"(", "w", libver="latest") as f:
     f.attrs["format"] = "sheetflow snapshots"
     f.attrs["format_version"] = 1
     f.attrs["sheetflow_version"] = "0.1.0"
@@ -327,7 +329,8 @@ TEST(PlotCommand, WithoutMatplotlibPlotFailsAndSaysWhatToInstall) {
   write_text(tmp.path() / "case.toml", small_run("out"));
   ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml").exit_code, 0);
   // A python3 without matplotlib: every import fails.
-  write_text(tmp.path() / "python3", "#!/bin/sh\necho \"ModuleNotFoundError: No module named 'matplotlib'\" >&2\nexit 1\n");
+  write_text(tmp.path() / "python3",
+             "#!/bin/sh\necho \"ModuleNotFoundError: No module named 'matplotlib'\" >&2\nexit 1\n");
   fs::permissions(tmp.path() / "python3", fs::perms::owner_all);
   const ScopedEnv python("SHEETFLOW_PYTHON", (tmp.path() / "python3").string());
   const RunResult r = sheetflow_in(tmp.path(), "plot out");

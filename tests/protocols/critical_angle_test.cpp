@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/protocols/critical_angle.hpp"
 #include "sheetflow/protocols/timed_run.hpp"
 #include "sheetflow/scene/scene_builder.hpp"
@@ -81,28 +82,58 @@ TEST(CriticalAngle, CompositesStandSteeperThanSpheresForTheSameSeeds) {
   EXPECT_GT(composite, sphere + 3.0);
 }
 
-TEST(CriticalAngle, RefiningFromTheSavedStableStateGivesTheSameAngleAsOneUninterruptedRun) {
+TEST(CriticalAngle, ATiltStoppedAfterEveryHoldAndRestoredFromItsCheckpointEndsAsOneUninterruptedRun) {
   const CaseSpec spec = parse(reduced_case(0.5, R"(["0.625pi"])", 1));
   const CriticalAngleJob job = critical_angle_jobs(spec).at(0);
   const CriticalAngleOutcome whole = run_critical_angle_job(spec, job);
+  ASSERT_TRUE(whole.tilt.failed);
 
-  // The same job by hand: settle, bracket, keep only the saved stable state, refine from a fresh copy of it.
+  // The same job by hand: settle, then one hold per call, each call starting from fresh Simulations
+  // restored from the bytes the previous one saved (the bed, and while bracketing the stable state).
   const CaseSpec c = case_for_job(spec, job);
-  auto sim = make_simulation(c, build_world(c));
-  set_tilt(sim->world(), 9.81, 0.0);
-  sim->refresh_forces();
+  auto fresh = [&]() {
+    auto s = make_simulation(c, build_world(c));
+    set_tilt(s->world(), 9.81, 0.0);
+    s->refresh_forces();
+    return s;
+  };
+  auto sim = fresh();
   run_for_duration(*sim, c.critical_angle->settle_s, c.critical_angle->settle_s, {}, nullptr);
   const TiltProtocol protocol(tilt_settings(*c.critical_angle, whole.d_n_m), 9.81);
+  std::string saved_bed, saved_stable, saved_progress;
+  TiltControl control;
+  control.stop_requested = []() { return true; };
+  control.save = [&](const TiltProgress& p, const Simulation* stable) {
+    saved_progress = p.encode();
+    saved_bed = checkpoint_bytes(*sim, "");
+    saved_stable = stable ? checkpoint_bytes(*stable, "") : "";
+  };
   TiltResult split;
-  Simulation stable = *sim;
-  const double from = protocol.bracket(*sim, stable, split, {});
-  sim.reset();
-  Simulation resumed = stable;
-  protocol.refine(resumed, from, split, {});
-
-  ASSERT_TRUE(whole.tilt.failed);
+  bool finished = protocol.run(*sim, split, {}, control);
+  int calls = 1;
+  while (!finished) {
+    sim = fresh();
+    restore_checkpoint_bytes(saved_bed, "bed", *sim);
+    const TiltProgress progress = TiltProgress::decode(saved_progress);
+    std::unique_ptr<Simulation> stable;
+    if (!saved_stable.empty()) {
+      stable = fresh();
+      restore_checkpoint_bytes(saved_stable, "stable", *stable);
+    }
+    control.resume = &progress;
+    control.resume_stable = stable.get();
+    finished = protocol.run(*sim, split, {}, control);
+    ++calls;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(calls), whole.tilt.holds.size()) << "one hold per call";
   EXPECT_EQ(split.critical_deg, whole.tilt.critical_deg);
-  EXPECT_EQ(split.holds.size(), whole.tilt.holds.size());
+  EXPECT_TRUE(split.repose_deg == whole.tilt.repose_deg ||
+              (std::isnan(split.repose_deg) && std::isnan(whole.tilt.repose_deg)));
+  ASSERT_EQ(split.holds.size(), whole.tilt.holds.size());
+  for (std::size_t k = 0; k < split.holds.size(); ++k) {
+    EXPECT_EQ(split.holds[k].angle_deg, whole.tilt.holds[k].angle_deg) << k;
+    EXPECT_EQ(split.holds[k].mean_displacement_m, whole.tilt.holds[k].mean_displacement_m) << "bit for bit, hold " << k;
+  }
 }
 
 TEST(Tilt, GravityTurnsAboutYWithTheDownSlopeTowardsPlusX) {

@@ -14,6 +14,8 @@
 #include "sheetflow/app/plot_script.hpp"
 #include "sheetflow/app/run_folder.hpp"
 #include "sheetflow/app/run_options.hpp"
+#include "sheetflow/app/stop_signal.hpp"
+#include "sheetflow/io/atomic_file.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/critical_angle_table.hpp"
 #include "sheetflow/io/progress.hpp"
@@ -66,6 +68,7 @@ int run(const RunOptions& a) {
   std::size_t finished = 0;
   double busy_seconds = 0.0;
   std::exception_ptr error;
+  bool stopped = false;
   const auto start = std::chrono::steady_clock::now();
   auto worker = [&]() {
     for (;;) {
@@ -84,11 +87,32 @@ int run(const RunOptions& a) {
                        k + 1, jobs.size(), job.name().c_str(), phase, h.angle_deg, h.held_s, h.mean_displacement_m,
                        h.moved ? "  (moving)" : "");
         };
-        const CriticalAngleOutcome out = run_critical_angle_job(spec, job, on_hold);
+        // A repeat interrupted part-way continues from its own checkpoint (between holds, or in the settling).
+        const fs::path checkpoint = dir / "repeats" / (job.name() + ".checkpoint.bin");
+        std::optional<std::string> saved;
+        if (fs::exists(checkpoint)) saved = read_whole_file(checkpoint.string());
+        CriticalAngleControl control;
+        control.resume = saved ? &*saved : nullptr;
+        control.every = {a.checkpoint_steps, 60.0 * a.checkpoint_minutes};
+        control.save = [&](const std::string& bytes) { write_text_atomically(checkpoint, bytes); };
+        control.stop_requested = []() { return StopOnSignal::requested(); };
+        if (saved && !a.quiet) {
+          std::lock_guard<std::mutex> lock(mutex);
+          std::fprintf(stderr, "  [%zu/%zu %s] continuing from %s\n", k + 1, jobs.size(), job.name().c_str(),
+                       checkpoint.c_str());
+        }
+        const CriticalAngleOutcome out = run_critical_angle_job(spec, job, on_hold, control);
+        if (!out.finished) {
+          std::lock_guard<std::mutex> lock(mutex);
+          stopped = true;
+          next = jobs.size();  // no new repeat starts
+          return;
+        }
         const CriticalAngleRow row = to_row(out);
         write_text_atomically(dir / "repeats" / (job.name() + ".holds.csv"), holds_csv(out.tilt, out.d_n_m));
         write_text_atomically(dir / "repeats" / (job.name() + ".csv"),
                               critical_angle_csv_header() + "\n" + to_csv_line(row) + "\n");
+        fs::remove(checkpoint);
         std::lock_guard<std::mutex> lock(mutex);
         rows[k] = row;
         ++finished;
@@ -109,9 +133,18 @@ int run(const RunOptions& a) {
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::max(1u, a.jobs); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  {
+    StopOnSignal stop_on_signal;
+    for (unsigned t = 0; t < std::max(1u, a.jobs); ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+  }
   if (error) std::rethrow_exception(error);
+  if (stopped) {
+    if (StopOnSignal::requested()) std::cerr << "sheetflow: stopped by signal " << StopOnSignal::signal_number() << "\n";
+    std::cout << "stopped with the unfinished repeats checkpointed (" << (dir / "repeats").string()
+              << "/*.checkpoint.bin); continue with: sheetflow resume " << dir.string() << "\n";
+    return StopOnSignal::requested() ? 128 + StopOnSignal::signal_number() : 0;
+  }
 
   std::string csv = critical_angle_csv_header() + "\n";
   std::vector<CriticalAngleRow> all;
@@ -144,8 +177,15 @@ void add_critical_angle_command(CLI::App& cli) {
   sub->add_flag("--overwrite", args->overwrite, "Replace an output folder that holds a different case");
   sub->add_flag("--no-plot", args->no_plot, "Do not draw figure3.png");
   sub->add_flag("-q,--quiet", args->quiet, "No progress output");
+  sub->add_option("--checkpoint-minutes", args->checkpoint_minutes,
+                  "Wall-clock minutes between a repeat's checkpoints (repeats/NAME.checkpoint.bin, between holds); 0: "
+                  "not by time")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--checkpoint-steps", args->checkpoint_steps, "Time steps between a repeat's checkpoints; 0: not by steps")
+      ->capture_default_str();
   sub->callback([args]() {
-    if (run(*args) != 0) throw CLI::RuntimeError(1);
+    if (const int code = run(*args); code != 0) throw CLI::RuntimeError(code);
   });
 }
 

@@ -1,7 +1,6 @@
 // `sheetflow plot RUN_DIR`: the standard figures of a run folder, drawn by the shipped scripts in tools/
 // (docs/PLOTS.md). The folder's documented files, finished or still growing as NAME.partial, say which.
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -91,7 +90,8 @@ void plot(const Args& a) {
   if (!only.empty()) {
     bool known = false;
     for (const auto& p : plotters()) known = known || draws(p, only);
-    if (!known) throw std::runtime_error("--only " + a.only + ": no such figure (the figures: " + known_figures() + ")");
+    if (!known)
+      throw std::runtime_error("--only " + a.only + ": no such figure (the figures: " + known_figures() + ")");
   }
 
   std::vector<const Plotter*> chosen;

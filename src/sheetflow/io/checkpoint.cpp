@@ -91,6 +91,14 @@ struct Reader {
 }  // namespace
 
 void write_checkpoint(const std::string& path, const Simulation& sim, const std::string& protocol_state) {
+  write_file_atomically(path, checkpoint_bytes(sim, protocol_state));
+}
+
+std::string read_checkpoint(const std::string& path, Simulation& sim) {
+  return restore_checkpoint_bytes(read_whole_file(path), path, sim);
+}
+
+std::string checkpoint_bytes(const Simulation& sim, const std::string& protocol_state) {
   Writer w;
   CheckpointAccess::simulation(w, const_cast<Simulation&>(sim));  // the writer only reads
   w.out.put(sim.fluid() ? sim.fluid()->free_stream().start_s() : 0.0);
@@ -102,15 +110,10 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const std:
   head.put(std::string(SHEETFLOW_VERSION));
   head.put(static_cast<std::uint64_t>(payload.size()));
   head.put(crc_of(payload));
-  write_file_atomically(path, head.bytes() + payload);
+  return head.bytes() + payload;
 }
 
-std::string read_checkpoint(const std::string& path, Simulation& sim) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open the checkpoint");
-  std::ostringstream bytes;
-  bytes << f.rdbuf();
-  const std::string all = bytes.str();
+std::string restore_checkpoint_bytes(const std::string& all, const std::string& path, Simulation& sim) {
   BinaryIn head(all, path);
   std::string magic, version;
   try {

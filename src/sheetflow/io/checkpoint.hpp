@@ -17,4 +17,9 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const std:
 // not match.
 std::string read_checkpoint(const std::string& path, Simulation& sim);
 
+// The same as bytes in memory (a protocol that keeps a second Simulation stores it inside its blob).
+// `what` names the bytes in error messages.
+std::string checkpoint_bytes(const Simulation& sim, const std::string& protocol_state);
+std::string restore_checkpoint_bytes(const std::string& bytes, const std::string& what, Simulation& sim);
+
 }  // namespace sheetflow

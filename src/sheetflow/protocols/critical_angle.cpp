@@ -4,8 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
+
+#include "sheetflow/io/binary_stream.hpp"
+#include "sheetflow/io/checkpoint.hpp"
 
 #include "sheetflow/protocols/timed_run.hpp"
 #include "sheetflow/scene/scene_builder.hpp"
@@ -60,8 +65,31 @@ TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n) {
   return s;
 }
 
+namespace {
+
+// The protocol part of a job's checkpoint.
+struct JobState {
+  std::uint8_t tilting = 0;       // 0: settling
+  std::uint64_t settle_steps = 0; // done (settling)
+  std::string tilt, stable;       // TiltProgress; the stable state's checkpoint bytes (bracketing only)
+  std::string encode() const {
+    BinaryOut o;
+    o.put(tilting), o.put(settle_steps), o.put(tilt), o.put(stable);
+    return o.bytes();
+  }
+  static JobState decode(const std::string& bytes) {
+    BinaryIn in(bytes, "critical-angle job state in the checkpoint");
+    JobState j;
+    in.get(j.tilting), in.get(j.settle_steps), in.get(j.tilt), in.get(j.stable);
+    if (!in.at_end()) throw std::runtime_error("critical-angle job state: trailing bytes (corrupt?)");
+    return j;
+  }
+};
+
+}  // namespace
+
 CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const CriticalAngleJob& job,
-                                            const HoldCallback& on_hold) {
+                                            const HoldCallback& on_hold, const CriticalAngleControl& control) {
   const auto start = std::chrono::steady_clock::now();
   const CaseSpec c = case_for_job(spec, job);
   World world = build_world(c);
@@ -71,22 +99,66 @@ CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const Critical
   if (first == world.bodies.size()) throw std::invalid_argument("the critical-angle case has no mobile body");
   const ShapeRecord& rec = world.shapes[world.bodies.shape[first]];
   const CompositeShape shape = rec.gamma2 == 0.0 ? CompositeShape::sphere(rec.r1) : CompositeShape(rec.r1, rec.r2, rec.gamma2);
-  auto sim = make_simulation(c, std::move(world));
-
+  auto sim = make_simulation(c, world);
   const double g = norm(c.domain.gravity_m_per_s2);
   set_tilt(sim->world(), g, 0.0);
   sim->refresh_forces();
   const auto& a = *c.critical_angle;
-  run_for_duration(*sim, a.settle_s, a.settle_s, {}, nullptr);
 
   CriticalAngleOutcome out;
   out.job = job;
   out.d_n_m = shape.equivalent_diameter();
   out.factors = shape.shape_factors();
-  out.tilt = TiltProtocol(tilt_settings(a, out.d_n_m), g).run(*sim, on_hold);
-  out.steps = sim->world().step;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+  const auto done = [&](bool finished) {
+    out.finished = finished;
+    out.steps = sim->world().step;
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  };
+  JobState state;
+  std::optional<TiltProgress> progress;
+  std::unique_ptr<Simulation> stable;
+  if (control.resume) {
+    state = JobState::decode(restore_checkpoint_bytes(*control.resume, job.name() + " checkpoint", *sim));
+    if (state.tilting) {
+      progress = TiltProgress::decode(state.tilt);
+      if (!state.stable.empty()) {
+        stable = make_simulation(c, world);
+        restore_checkpoint_bytes(state.stable, job.name() + " checkpoint (stable state)", *stable);
+      }
+    }
+  }
+  CheckpointSchedule schedule(control.every, sim->world().step);
+  if (!state.tilting) {
+    TimedRunControl settle;
+    settle.resume = control.resume != nullptr;
+    settle.resume_steps = state.settle_steps;
+    settle.checkpoint_every = control.every;
+    settle.stop_requested = control.stop_requested;
+    settle.checkpoint = [&](std::uint64_t steps) {
+      if (!control.save) return;
+      JobState j;
+      j.settle_steps = steps;
+      control.save(checkpoint_bytes(*sim, j.encode()));
+    };
+    // Polled a hundred times in the settling; the trajectory does not depend on how the steps are grouped.
+    if (!run_for_duration(*sim, a.settle_s, a.settle_s / 100.0, {}, nullptr, settle).finished) return done(false);
+  }
+  TiltControl tilt;
+  tilt.resume = progress ? &*progress : nullptr;
+  tilt.resume_stable = stable.get();
+  tilt.stop_requested = control.stop_requested;
+  tilt.save_due = [&]() { return schedule.due(sim->world().step); };
+  tilt.save = [&](const TiltProgress& p, const Simulation* st) {
+    if (!control.save) return;
+    JobState j;
+    j.tilting = 1;
+    j.tilt = p.encode();
+    if (st) j.stable = checkpoint_bytes(*st, "");
+    control.save(checkpoint_bytes(*sim, j.encode()));
+  };
+  const bool finished = TiltProtocol(tilt_settings(a, out.d_n_m), g).run(*sim, out.tilt, on_hold, tilt);
+  return done(finished);
 }
 
 }  // namespace sheetflow

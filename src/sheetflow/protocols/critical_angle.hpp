@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sheetflow/io/case_spec.hpp"
+#include "sheetflow/protocols/checkpoint_schedule.hpp"
 #include "sheetflow/protocols/tilt.hpp"
 #include "sheetflow/shape/composite_shape.hpp"
 
@@ -33,12 +34,24 @@ struct CriticalAngleOutcome {
   ShapeFactors factors;
   double wall_seconds = 0.0;
   std::uint64_t steps = 0;
+  bool finished = true;
 };
 
 TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n_m);
 
-// Builds, settles (settle_s under vertical gravity) and tilts the bed of one job.
+// Checkpointing one job: during the settling (at 1/100 of it) and between holds. The bytes handed to
+// `save` are a whole checkpoint (io/checkpoint.hpp: the bed, the protocol's stage and, while bracketing, the
+// stable state); `resume` takes such bytes back.
+struct CriticalAngleControl {
+  const std::string* resume = nullptr;
+  CheckpointEvery every;
+  std::function<void(const std::string& checkpoint)> save;
+  std::function<bool()> stop_requested;  // true: save and stop at the next chance
+};
+
+// Builds, settles (settle_s under vertical gravity) and tilts the bed of one job. `finished` is false in
+// the outcome if it stopped on control.stop_requested.
 CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const CriticalAngleJob& job,
-                                            const HoldCallback& on_hold = {});
+                                            const HoldCallback& on_hold = {}, const CriticalAngleControl& control = {});
 
 }  // namespace sheetflow

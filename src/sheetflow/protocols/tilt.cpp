@@ -1,6 +1,10 @@
 // Tilting-bed protocol: plain fine steps, or coarse bracketing then fine steps from the saved stable state.
 #include "sheetflow/protocols/tilt.hpp"
 
+#include <optional>
+
+#include "sheetflow/io/binary_stream.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -72,63 +76,133 @@ bool TiltProtocol::hold_at(Simulation& sim, double angle, HoldRecord::Phase phas
   return h.moved;
 }
 
-double TiltProtocol::bracket(Simulation& sim, Simulation& stable, TiltResult& r, const HoldCallback& on_hold) const {
-  double last_stable = s_.start_deg - s_.coarse_step_deg;
-  stable = sim;
-  for (int k = 0;; ++k) {
-    const double angle = s_.start_deg + k * s_.coarse_step_deg;
-    if (angle > s_.max_deg + 1e-9) break;
-    if (hold_at(sim, angle, HoldRecord::Phase::bracket, r, on_hold)) break;
-    last_stable = angle;
-    stable = sim;
+std::string TiltProgress::encode() const {
+  BinaryOut o;
+  o.put(static_cast<std::uint8_t>(stage)), o.put(static_cast<std::int64_t>(k)), o.put(from_deg), o.put(last_stable_deg);
+  const TiltResult& r = result;
+  o.put(r.critical_deg), o.put(r.failure_deg), o.put(r.repose_deg), o.put(static_cast<std::uint8_t>(r.failed));
+  o.put(static_cast<std::uint64_t>(r.holds.size()));
+  for (const HoldRecord& h : r.holds) {
+    o.put(static_cast<std::uint8_t>(h.phase)), o.put(h.angle_deg), o.put(h.mean_displacement_m);
+    o.put(static_cast<std::uint8_t>(h.moved)), o.put(h.held_s), o.put(h.rest_at_s);
   }
-  return last_stable;
+  return o.bytes();
 }
 
-void TiltProtocol::refine(Simulation& sim, double from_deg, TiltResult& r, const HoldCallback& on_hold) const {
-  for (int k = 1;; ++k) {
-    // Angles as start + k * step (not repeated additions), so they are exact multiples of the step.
-    const double angle = from_deg + k * s_.step_deg;
-    if (angle > s_.max_deg + 1e-9) return;
-    if (hold_at(sim, angle, HoldRecord::Phase::refine, r, on_hold)) {
-      r.failed = true;
-      r.failure_deg = angle;
-      // No critical angle when not even the first angle held (the bed was not stable when the tilt began).
-      const double last = angle - s_.step_deg;
-      r.critical_deg = last >= s_.start_deg - 1e-9 ? last : std::numeric_limits<double>::quiet_NaN();
-      return;
-    }
+TiltProgress TiltProgress::decode(const std::string& bytes) {
+  BinaryIn in(bytes, "tilt protocol state in the checkpoint");
+  TiltProgress p;
+  const auto stage = in.get<std::uint8_t>();
+  if (stage > static_cast<std::uint8_t>(Stage::done)) throw std::runtime_error("tilt protocol state: bad stage (corrupt?)");
+  p.stage = static_cast<Stage>(stage);
+  p.k = static_cast<int>(in.get<std::int64_t>());
+  in.get(p.from_deg), in.get(p.last_stable_deg);
+  TiltResult& r = p.result;
+  in.get(r.critical_deg), in.get(r.failure_deg), in.get(r.repose_deg);
+  r.failed = in.get<std::uint8_t>() != 0;
+  const auto n = in.get<std::uint64_t>();
+  if (n > bytes.size()) throw std::runtime_error("tilt protocol state: bad hold count (corrupt?)");
+  for (std::uint64_t i = 0; i < n; ++i) {
+    HoldRecord h;
+    h.phase = static_cast<HoldRecord::Phase>(in.get<std::uint8_t>());
+    in.get(h.angle_deg), in.get(h.mean_displacement_m);
+    h.moved = in.get<std::uint8_t>() != 0;
+    in.get(h.held_s), in.get(h.rest_at_s);
+    r.holds.push_back(h);
   }
-}
-
-void TiltProtocol::repose(Simulation& sim, TiltResult& r, const HoldCallback& on_hold) const {
-  if (!r.failed || s_.repose_step_deg <= 0.0) return;
-  for (int k = 1;; ++k) {
-    const double angle = r.failure_deg - k * s_.repose_step_deg;
-    if (angle < -1e-9) {
-      r.repose_deg = 0.0;
-      return;
-    }
-    if (!hold_at(sim, angle, HoldRecord::Phase::repose, r, on_hold)) {
-      r.repose_deg = angle;
-      return;
-    }
-  }
+  if (!in.at_end()) throw std::runtime_error("tilt protocol state: trailing bytes (corrupt?)");
+  return p;
 }
 
 TiltResult TiltProtocol::run(Simulation& sim, const HoldCallback& on_hold) const {
   TiltResult r;
-  if (s_.coarse_step_deg > 0.0) {
-    Simulation stable = sim;
-    // If the very first coarse hold fails, refine from the settled state upwards from start_deg.
-    const double from = std::max(bracket(sim, stable, r, on_hold), s_.start_deg - s_.step_deg);
-    sim = stable;
-    refine(sim, from, r, on_hold);
-  } else {
-    refine(sim, s_.start_deg - s_.step_deg, r, on_hold);
-  }
-  repose(sim, r, on_hold);
+  run(sim, r, on_hold, TiltControl{});
   return r;
+}
+
+// One hold per pass of the loop; the stages follow each other as in SPEC §6: bracket with coarse steps
+// (if set) keeping the last stable state, refine in fine steps from it, then step back to the repose angle.
+bool TiltProtocol::run(Simulation& sim, TiltResult& result, const HoldCallback& on_hold, const TiltControl& c) const {
+  using Stage = TiltProgress::Stage;
+  TiltProgress p;
+  std::optional<Simulation> stable;
+  if (c.resume) {
+    p = *c.resume;
+    if (p.stage == Stage::bracket) {
+      if (!c.resume_stable) throw std::invalid_argument("resuming a bracket needs its stable state");
+      stable.emplace(std::move(*c.resume_stable));
+    }
+  } else if (s_.coarse_step_deg > 0.0) {
+    p.stage = Stage::bracket;
+    p.k = 0;
+    p.last_stable_deg = s_.start_deg - s_.coarse_step_deg;
+    stable.emplace(sim);
+  } else {
+    p.stage = Stage::refine;
+    p.k = 1;
+    p.from_deg = s_.start_deg - s_.step_deg;
+  }
+  TiltResult& r = p.result;
+  while (p.stage != Stage::done) {
+    if (p.stage == Stage::bracket) {
+      const double angle = s_.start_deg + p.k * s_.coarse_step_deg;
+      const bool beyond = angle > s_.max_deg + 1e-9;
+      if (!beyond && !hold_at(sim, angle, HoldRecord::Phase::bracket, r, on_hold)) {
+        p.last_stable_deg = angle;
+        *stable = sim;
+        ++p.k;
+      } else {
+        // Refine from the last stable state; if the very first coarse hold failed, from start_deg upwards.
+        p.from_deg = std::max(p.last_stable_deg, s_.start_deg - s_.step_deg);
+        sim = std::move(*stable);
+        stable.reset();
+        p.stage = Stage::refine;
+        p.k = 1;
+        if (beyond) continue;  // no hold in this pass: nothing new to save
+      }
+    } else if (p.stage == Stage::refine) {
+      // Angles as from + k * step (not repeated additions), so they are exact multiples of the step.
+      const double angle = p.from_deg + p.k * s_.step_deg;
+      if (angle > s_.max_deg + 1e-9) {
+        p.stage = Stage::done;
+        break;
+      }
+      if (hold_at(sim, angle, HoldRecord::Phase::refine, r, on_hold)) {
+        r.failed = true;
+        r.failure_deg = angle;
+        // No critical angle when not even the first angle held (the bed was not stable when the tilt began).
+        const double last = angle - s_.step_deg;
+        r.critical_deg = last >= s_.start_deg - 1e-9 ? last : std::numeric_limits<double>::quiet_NaN();
+        p.stage = Stage::repose;
+        p.k = 1;
+        if (s_.repose_step_deg <= 0.0) p.stage = Stage::done;
+      } else {
+        ++p.k;
+      }
+    } else {  // repose: step back until a hold stays below the threshold
+      const double angle = r.failure_deg - p.k * s_.repose_step_deg;
+      if (angle < -1e-9) {
+        r.repose_deg = 0.0;
+        p.stage = Stage::done;
+        break;
+      }
+      if (!hold_at(sim, angle, HoldRecord::Phase::repose, r, on_hold)) {
+        r.repose_deg = angle;
+        p.stage = Stage::done;
+      } else {
+        ++p.k;
+      }
+    }
+    if (p.stage == Stage::done) break;
+    const bool stop = c.stop_requested && c.stop_requested();
+    if (c.save && (stop || (c.save_due && c.save_due()))) c.save(p, stable ? &*stable : nullptr);
+    if (stop) {
+      result = r;
+      return false;
+    }
+  }
+  result = r;
+  return true;
 }
 
 }  // namespace sheetflow

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <limits>
 #include <vector>
 
@@ -62,20 +63,37 @@ struct HoldMeasure {
 // non-finite.
 HoldMeasure hold_and_measure(Simulation& sim, const TiltSettings& s);
 
+// Where the protocol stands between two holds: with the Simulation (and, while bracketing, the saved stable
+// state) all a run needs to continue exactly.
+struct TiltProgress {
+  enum class Stage : std::uint8_t { bracket, refine, repose, done };
+  Stage stage = Stage::refine;
+  int k = 1;                    // index of the next hold in the stage
+  double from_deg = 0.0;        // refine: angles from_deg + k step
+  double last_stable_deg = 0.0; // bracket: the last coarse angle that held
+  TiltResult result;
+  std::string encode() const;
+  static TiltProgress decode(const std::string& bytes);  // throws std::runtime_error if corrupt
+};
+
+// Checkpointing between holds. `save` gets the progress and, while bracketing, the stable state.
+struct TiltControl {
+  const TiltProgress* resume = nullptr;  // continue from here (the Simulation restored with it)
+  Simulation* resume_stable = nullptr;   // bracketing: the restored stable state (moved from)
+  std::function<bool()> save_due;        // asked after every hold
+  std::function<void(const TiltProgress&, const Simulation* stable)> save;
+  std::function<bool()> stop_requested;  // true: save and stop after this hold
+};
+
 class TiltProtocol {
  public:
   TiltProtocol(const TiltSettings& settings, double g_m_per_s2) : s_(settings), g_(g_m_per_s2) {}
 
   // The whole protocol on a settled bed: bracket (if coarse steps are set), refine, repose.
   TiltResult run(Simulation& sim, const HoldCallback& on_hold = {}) const;
+  // The same, resumable: returns false if it stopped on control.stop_requested (after saving).
+  bool run(Simulation& sim, TiltResult& result, const HoldCallback& on_hold, const TiltControl& control) const;
 
-  // Coarse steps from start_deg until a hold fails. `stable` receives the state at the end of the last
-  // stable hold (the input state if the first hold fails); returns that hold's angle (start_deg - coarse if none).
-  double bracket(Simulation& sim, Simulation& stable, TiltResult& result, const HoldCallback& on_hold) const;
-  // Fine steps from `from_deg` + step on a stable state until a hold fails; fills critical/failure angles.
-  void refine(Simulation& sim, double from_deg, TiltResult& result, const HoldCallback& on_hold) const;
-  // After failure, steps back until a hold stays below the threshold.
-  void repose(Simulation& sim, TiltResult& result, const HoldCallback& on_hold) const;
 
  private:
   bool hold_at(Simulation& sim, double angle_deg, HoldRecord::Phase phase, TiltResult& result,
