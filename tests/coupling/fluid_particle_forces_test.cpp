@@ -194,10 +194,11 @@ TEST(AddedMass, AQuartzGrainLagsTheFluidAsTheEffectiveMassPredicts) {
 }
 
 TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientAndTheWall) {
-  // Grains settling through an oscillating turbulent boundary layer, crossing slabs, no contacts.
+  // Grains settling through an oscillating turbulent boundary layer, crossing slabs, no contacts. The column
+  // is 60 mm tall so that no grain rises above it (grains above it exchange nothing with it).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01;
-  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.05}, {0, 0, -kG});
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.07}, {0, 0, -kG});
   for (int i = 0; i < 30; ++i) {
     BodyInit init;
     init.position = {0.01 * u01(rng), 0.01 * u01(rng), 0.004 + 0.03 * (i + 0.5) / 30.0};
@@ -206,7 +207,7 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
     add_body(w, testing::beach_sand(0.6e-3), kQuartz, init);
   }
   const double dt = 2e-5;
-  Simulation sim = coupled(std::move(w), dt, water_column(40, 1e-3, true), FreeStream::sine(1.18, 0.5));
+  Simulation sim = coupled(std::move(w), dt, water_column(60, 1e-3, true), FreeStream::sine(1.18, 0.5));
   const double area = 1e-4, dz = 1e-3;
   // Velocity Verlet: the grains' momentum at the half step after the forces of step n (v^n + ½ a^n dt) has
   // taken the kick of exactly the forces whose reaction the fluid took at step n.
@@ -217,7 +218,7 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
       p += b.mass[i] * (b.velocity[i].x + 0.5 * dt * b.force[i].x * b.inv_mass[i]);
     return p;
   };
-  std::vector<double> u_before(40);
+  std::vector<double> u_before(60);
   double particle_start = half_step_momentum(), fluid_gain = 0.0, impulse = 0.0, volume = 0.0;
   for (std::size_t i = 0; i < sim.world().bodies.size(); ++i) volume += sim.world().bodies.volume[i];
   for (int step = 0; step < 20000; ++step) {
@@ -226,7 +227,7 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
     sim.step();
     const FluidColumn& col = sim.fluid()->column();
     double fluid_volume = 0.0;
-    for (std::size_t k = 0; k < 40; ++k) {
+    for (std::size_t k = 0; k < 60; ++k) {
       const double eps = 1.0 - col.concentration()[k];
       fluid_gain += kRho * eps * dz * area * (col.velocity()[k] - u_before[k]);
       fluid_volume += eps * dz * area;
@@ -254,6 +255,33 @@ TEST(Coupling, AGrainAboveTheColumnAndEmptySlabsStayFinite) {
   for (const double u : sim.fluid()->column().velocity()) EXPECT_TRUE(std::isfinite(u));
   EXPECT_TRUE(std::isfinite(sim.world().bodies.velocity[0].x));
   EXPECT_LT(std::abs(sim.world().bodies.velocity[0].x - sim.fluid()->column().velocity()[39]), 1.0);
+}
+
+TEST(Coupling, GrainsAboveTheColumnSettleAsInDiluteStillWaterAndLeaveTheColumnAlone) {
+  // 27 grains on a 3 x 3 x 3 lattice at 60 mm, above a 40 mm column of still water: were they lumped into
+  // the top slab, its concentration (c = 1.2, capped at 0.74) would multiply their drag by c* = 44 and hold
+  // them nearly still. They fall at the dilute settling speed, and the column stays at rest and empty.
+  const double d = 1.1e-3;
+  World w = testing::empty_world({0, 0, 0}, {0.004, 0.004, 0.1}, {0, 0, -kG});
+  for (int i = 0; i < 27; ++i) {
+    BodyInit init;
+    init.position = {0.0007 + 0.0013 * (i % 3), 0.0007 + 0.0013 * ((i / 3) % 3), 0.06 + 0.0013 * (i / 9)};
+    add_body(w, CompositeShape::sphere(0.5 * d), kQuartz, init);
+  }
+  Simulation sim = coupled(std::move(w), 1e-5, water_column(40, 1e-3, false), FreeStream::steady(0.0));
+  sim.run_steps(5000);  // 0.05 s: past the ~0.02 s relaxation time, still above the column
+  double mean_fall = 0.0;
+  for (std::size_t i = 0; i < 27; ++i) {
+    ASSERT_GT(sim.world().bodies.position[i].z, 0.04) << "grain " << i << " reached the column";
+    mean_fall -= sim.world().bodies.velocity[i].z / 27.0;
+  }
+  const double dilute = settling_speed(d, kQuartz, 0.0);
+  EXPECT_GT(mean_fall, 0.8 * dilute) << "dilute settling speed " << dilute << " m/s";
+  EXPECT_LE(mean_fall, 1.01 * dilute);
+  for (std::size_t k = 0; k < 40; ++k) {
+    EXPECT_EQ(sim.fluid()->column().concentration()[k], 0.0) << "slab " << k;
+    EXPECT_EQ(sim.fluid()->column().velocity()[k], 0.0) << "slab " << k;
+  }
 }
 
 TEST(Coupling, AnOverfilledSlabIsCappedBelowTheDivergenceOfTheCorrection) {

@@ -48,11 +48,11 @@ TEST(SlabConcentration, VolumeSlicesOfASphereAreItsExactSphericalCaps) {
   EXPECT_NEAR(fine[4] * fine_cell, 0.5 * v - cap, 1e-18);   // 2.0 to 2.5 mm
 }
 
-TEST(SlabConcentration, VolumeSlicesOfCompositeGrainsAddUpToTheirVolumeEvenAtTheColumnEnds) {
+TEST(SlabConcentration, VolumeSlicesOfCompositeGrainsAddUpToTheirVolumeInsideTheColumn) {
   std::mt19937_64 rng(3);
   World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.02});
   double total = 0.0;
-  for (const double z : {0.0003, 0.0047, 0.0093, 0.0121}) {  // the last pokes above a 12 mm column
+  for (const double z : {0.0003, 0.0047, 0.0093, 0.0113}) {  // the first pokes below the base
     BodyInit init;
     init.position = {0.005, 0.005, z};
     init.orientation = testing::random_orientation(rng);
@@ -69,7 +69,24 @@ TEST(SlabConcentration, VolumeSlicesOfCompositeGrainsAddUpToTheirVolumeEvenAtThe
   EXPECT_GT(c[3] + c[5], 0.0);  // the grain at 4.7 mm reaches into its neighbours
 }
 
-TEST(SlabConcentration, GrainsAboveTheColumnBelongToTheTopSlab) {
+TEST(SlabConcentration, AGrainAboveTheColumnIsInNoSlabByEitherRule) {
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.05});
+  BodyInit init;
+  init.position = {0.005, 0.005, 0.0123};  // CM above a 12 mm column, its lower part inside it
+  add_body(w, CompositeShape::sphere(0.0006), 2650.0, init);
+  init.position = {0.005, 0.005, 0.03};    // wholly above
+  add_body(w, CompositeShape::sphere(0.0006), 2650.0, init);
+  update_derived_state(w);
+  std::vector<double> cm(12), slice(12);
+  slab_concentration(w, 0.001, ConcentrationRule::centre_of_mass, cm);
+  slab_concentration(w, 0.001, ConcentrationRule::volume_slice, slice);
+  for (std::size_t k = 0; k < 12; ++k) EXPECT_EQ(cm[k], 0.0) << k;
+  const double h = 0.0006 - 0.0003;  // the first grain's cap below 12 mm
+  EXPECT_NEAR(slice[11] * 1e-4 * 1e-3, pi * h * h * (3 * 0.0006 - h) / 3.0, 1e-18);
+  for (std::size_t k = 0; k < 11; ++k) EXPECT_EQ(slice[k], 0.0) << k;
+}
+
+TEST(SlabConcentration, GrainsAboveTheColumnTakeTheTopSlabsFlow) {
   EXPECT_EQ(slab_of(0.5, 0.001, 40), 39u);
   EXPECT_EQ(slab_of(0.0395, 0.001, 40), 39u);
   EXPECT_EQ(slab_of(0.0005, 0.001, 40), 0u);

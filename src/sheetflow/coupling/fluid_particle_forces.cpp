@@ -65,13 +65,22 @@ void FluidCoupling::exchange(World& w, double t, double dt) {
   // feeling the other x forces F, the fluid receives −φ [β (u' − u_s) + α ∂u/∂t'] + (α/M) F once the grain's
   // own added-mass acceleration is eliminated (eq. 2.9 solved for du_s/dt).
   auto u = column_.velocity();
+  const double top = column_.height_m();
   for (std::size_t i = 0; i < b.size(); ++i) {
     const std::size_t k = slab_of(b.position[i].z, dz, n);
+    // A grain above the column (while a bed dropped from higher up settles) is in water that the column
+    // does not model: it feels buoyancy, the pressure gradient, and dilute drag and added mass against the
+    // top slab's flow, and adds nothing to the column's concentration or momentum (docs/MODEL.md).
+    const bool above = b.position[i].z >= top;
     const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-    const double beta = drag_factor_with_correction(norm(slip), d_n_[i], correction_[k], rho, nu);
+    const double beta = drag_factor_with_correction(norm(slip), d_n_[i], above ? 1.0 : correction_[k], rho, nu);
     const double alpha = rho * b.volume[i] * cm;
     slab_[i] = k;
     beta_[i] = beta;
+    if (above && !b.frozen(i)) {
+      b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
+      continue;
+    }
     if (b.frozen(i)) {
       inertia_[k] += alpha * inv_area;
       drag_[k] += beta * inv_area;

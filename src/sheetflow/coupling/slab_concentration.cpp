@@ -29,8 +29,9 @@ void slab_concentration(const World& w, double dz, ConcentrationRule rule, std::
   const double cell = w.box.plan_area() * dz;
   const Bodies& b = w.bodies;
   for (std::size_t i = 0; i < b.size(); ++i) {
+    // Grains above the column are not in it (docs/MODEL.md: they settle in unmodelled water).
     if (rule == ConcentrationRule::centre_of_mass) {
-      c[slab_of(b.position[i].z, dz, n)] += b.volume[i] / cell;
+      if (b.position[i].z < static_cast<double>(n) * dz) c[slab_of(b.position[i].z, dz, n)] += b.volume[i] / cell;
       continue;
     }
     double balls_volume = 0.0;
@@ -43,8 +44,8 @@ void slab_concentration(const World& w, double dz, ConcentrationRule rule, std::
       const double zc = w.balls.position[a].z, r = w.balls.radius[a];
       const std::size_t lo = slab_of(zc - r, dz, n), hi = slab_of(zc + r, dz, n);
       for (std::size_t k = lo; k <= hi; ++k) {
-        // The bottom slab takes what lies below the base, the top slab what lies above the column.
-        const double below_top = k + 1 == n ? zc + r : (static_cast<double>(k) + 1.0) * dz;
+        // The bottom slab takes what lies below the base; what lies above the column is in none.
+        const double below_top = (static_cast<double>(k) + 1.0) * dz;
         const double below_bottom = k == 0 ? zc - r : static_cast<double>(k) * dz;
         c[k] += scale * (sphere_volume_below(zc, r, below_top) - sphere_volume_below(zc, r, below_bottom));
       }
