@@ -80,8 +80,35 @@ def h5_info(run_dir):
     return None
 
 
+def hold_x_display():
+    """Opens and keeps an X connection for the life of the process; returns it (or None).
+
+    An X server such as Xvfb resets when its last client disconnects and refuses connections while it does.
+    pvbatch connects, disconnects, then connects again to make its window: under xvfb-run the second connection
+    is often refused and pvbatch aborts with "bad X server connection". Holding one connection open from the
+    start (retried until the server accepts it) means the server never resets under ParaView.
+    """
+    if not os.environ.get("DISPLAY"):
+        return None
+    try:
+        import ctypes
+        import time
+        x11 = ctypes.cdll.LoadLibrary("libX11.so.6")
+    except OSError:
+        return None
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    for _ in range(100):
+        display = x11.XOpenDisplay(None)
+        if display:
+            return display
+        time.sleep(0.05)
+    return None
+
+
 def main():
     args = parse(sys.argv[1:])
+    x_connection = hold_x_display()  # noqa: F841 (kept open until the process exits)
     run_dir = os.path.abspath(args.run_dir)
     xdmf = os.path.join(run_dir, "snapshots.xdmf")
     if not os.path.exists(xdmf):
@@ -225,7 +252,7 @@ def main():
     grid.ShowGrid = 0
     grid.ShowEdges = 0
     grid.ShowTicks = 1
-    grid.FacesToRender = 0x02  # the min-y (z-x) face, the one facing the camera
+    grid.FacesToRender = 0x10  # the max-y (z-x) face: ParaView draws only faces behind the data
     grid.AxesToLabel = 0x01 | 0x04  # z labels on its min-x edge, x labels on its min-z edge
 
     # Side view: looking along +y, z up, x to the right; the scene fills the space left of the colour bar.
