@@ -2,7 +2,6 @@
 // snapshot frame), then continued by `sheetflow resume`, they end with exactly the files of an uninterrupted
 // run; damaged checkpoints and checkpoints of another version are refused by name.
 #include <gtest/gtest.h>
-#include <hdf5.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "run_files.hpp"
 #include "sheetflow_binary.hpp"
 
 namespace sheetflow {
@@ -21,6 +21,7 @@ using testing::RunResult;
 using testing::sheetflow_in;
 using testing::TempFolder;
 using testing::write_text;
+using testing::expect_same_results;
 
 // Forty two-ball grains falling onto a rough base in a small periodic box: contacts, rotation, springs.
 std::string tiny_dry_run(double duration_s = 0.1) {
@@ -38,55 +39,6 @@ std::string tiny_sheet_flow() {
          "z_max_m = 0.008\n[fluid]\nslabs = 20\n[fluid.free_stream]\nkind = \"sine\"\namplitude_m_per_s = 0.8\n"
          "period_s = 0.1\n[sheet_flow]\nsettle_s = 0.02\nperiods = 2\ndiscarded_periods = 1\nprofile_phases = 4\n"
          "[output]\ninterval_s = 0.005\nsnapshot_interval_s = 0.02\n";
-}
-
-// Every numeric dataset of an HDF5 file, read as doubles, by path.
-void collect(hid_t group, const std::string& prefix, std::vector<std::pair<std::string, std::vector<double>>>& out) {
-  hsize_t n = 0;
-  H5Gget_num_objs(group, &n);
-  for (hsize_t i = 0; i < n; ++i) {
-    char name[256];
-    H5Gget_objname_by_idx(group, i, name, sizeof name);
-    const std::string path = prefix + name;
-    if (H5Gget_objtype_by_idx(group, i) == H5G_GROUP) {
-      const hid_t g = H5Gopen2(group, name, H5P_DEFAULT);
-      collect(g, path + "/", out);
-      H5Gclose(g);
-      continue;
-    }
-    const hid_t d = H5Dopen2(group, name, H5P_DEFAULT);
-    const hid_t space = H5Dget_space(d);
-    std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
-    if (!values.empty()) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data());
-    out.emplace_back(path, std::move(values));
-    H5Sclose(space);
-    H5Dclose(d);
-  }
-}
-
-std::vector<std::pair<std::string, std::vector<double>>> datasets_of(const fs::path& file) {
-  std::vector<std::pair<std::string, std::vector<double>>> all;
-  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) {
-    ADD_FAILURE() << "cannot open " << file;
-    return all;
-  }
-  collect(f, "", all);
-  H5Fclose(f);
-  return all;
-}
-
-// The run folders hold the same results: every CSV byte for byte, every snapshot dataset value for value.
-void expect_same_results(const fs::path& a, const fs::path& b, const std::vector<std::string>& csvs) {
-  for (const auto& f : csvs) EXPECT_EQ(read_text(b / f), read_text(a / f)) << f;
-  ASSERT_TRUE(fs::exists(b / "snapshots.h5"));
-  const auto x = datasets_of(a / "snapshots.h5"), y = datasets_of(b / "snapshots.h5");
-  ASSERT_EQ(x.size(), y.size());
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    EXPECT_EQ(x[k].first, y[k].first);
-    EXPECT_EQ(x[k].second, y[k].second) << x[k].first;
-  }
-  EXPECT_FALSE(fs::exists(b / "checkpoint.bin")) << "a complete run leaves no checkpoint";
 }
 
 const std::vector<std::string> kRunFiles{"timeseries.csv", "final_state.csv"};
