@@ -14,7 +14,7 @@ namespace sheetflow {
 namespace {
 
 void check_state(const Simulation& sim) {
-  if (const auto bad = find_non_finite_state(sim.world())) throw std::runtime_error(*bad);
+  if (const auto bad = find_unsound_state(sim)) throw std::runtime_error(*bad);
   const Bodies& b = sim.world().bodies;
   for (std::size_t i = 0; i < b.size(); ++i) {
     if (!b.frozen(i) && b.position[i].z < 0.0) {

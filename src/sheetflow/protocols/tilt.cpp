@@ -38,7 +38,7 @@ HoldMeasure hold_and_measure(Simulation& sim, const TiltSettings& s) {
     const std::uint64_t n = std::min(every, total - done);
     sim.run_steps(n);
     done += n;
-    if (const auto bad = find_non_finite_state(sim.world())) throw std::runtime_error(*bad);
+    if (const auto bad = find_unsound_state(sim)) throw std::runtime_error(*bad);
     double max_step2 = 0.0;
     for (std::size_t i = 0; i < b.size(); ++i) {
       if (b.frozen(i)) continue;

@@ -29,7 +29,7 @@ TimedRunResult run_for_duration(Simulation& sim, double duration_s, double inter
     const std::uint64_t n = std::min(every - done % every, total - done);
     sim.run_steps(n);
     done += n;
-    if (const auto bad = find_non_finite_state(sim.world())) {
+    if (const auto bad = find_unsound_state(sim)) {
       for (Observer* o : observers) o->finish(sim);
       throw std::runtime_error(*bad);
     }
