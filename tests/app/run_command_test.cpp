@@ -87,14 +87,14 @@ TEST(RunCommand, RunFolderHoldsResolvedCaseTimeseriesFinalStateAndSummary) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path out = tmp.path() / "out";
   for (const char* f : {"case.resolved.toml", "run.toml", "timeseries.csv", "final_state.csv", "summary.json",
-                        "snapshots.h5", "snapshots.xdmf"})
+                        "snapshots.h5", "snapshots.xdmf", "snapshots.xmf"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(out)) {
     ++files;
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary file left: " << e.path();
   }
-  EXPECT_EQ(files, 7u);
+  EXPECT_EQ(files, 8u);
   EXPECT_NE(r.out.find("results: out/"), std::string::npos) << r.out;
   EXPECT_EQ(r.err, "") << "-q prints nothing on stderr";
 }

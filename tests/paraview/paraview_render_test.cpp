@@ -132,5 +132,45 @@ TEST(ParaView, OpensTheSnapshotsOfARunAndRendersEveryBall) {
   EXPECT_GT(hue, 0.02) << "fraction of coloured pixels: " << px.out;
 }
 
+TEST(ParaView, OpensTheXdmf3DescriptionWithItsDefaultReaderFrameByFrame) {
+  ASSERT_TRUE(on_path("pvbatch")) << "pvbatch (ParaView) is not installed: run scripts/setup.sh as root";
+  ASSERT_TRUE(on_path("xvfb-run")) << "xvfb-run (package xvfb) is not installed: run scripts/setup.sh as root";
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", tiny_case());
+  ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml -o out").exit_code, 0);
+  ASSERT_TRUE(fs::is_regular_file(tmp.path() / "out" / "snapshots.xmf"));
+  // The reader ParaView picks itself (a double click in the GUI), the first and last frames.
+  write_text(tmp.path() / "open.py",
+             "from paraview.simple import *\n"
+             "r = OpenDataFile('out/snapshots.xmf')\n"
+             "r.UpdatePipelineInformation()\n"
+             "t = r.TimestepValues\n"
+             "for k in (0, len(t) - 1):\n"
+             "    r.UpdatePipeline(t[k])\n"
+             "    d = servermanager.Fetch(r)\n"
+             "    a = d.GetPointData().GetArray('velocity_m_per_s')\n"
+             "    print('reader', r.GetXMLName(), 'frames', len(t), 'frame', k, 'points', d.GetNumberOfPoints(),\n"
+             "          'radius', d.GetPointData().GetArray('radius_m') is not None,\n"
+             "          'speed', max(abs(a.GetRange(c)[i]) for c in range(3) for i in range(2)))\n");
+  const RunResult pv = shell(tmp.path(), "xvfb-run -a pvbatch open.py");
+  ASSERT_EQ(pv.exit_code, 0) << pv.out << pv.err;
+  const RunResult count = shell(tmp.path(), "/usr/bin/python3 -c 'import h5py; f = h5py.File(\"out/snapshots.h5\", \"r\"); "
+                                            "print(f[\"balls/radius\"].shape[0], f[\"time\"].shape[0])'");
+  std::istringstream in(count.out);
+  long balls = 0, frames = 0;
+  in >> balls >> frames;
+  ASSERT_GT(balls, 30);
+  for (const char* k : {"frame 0 ", "frame "}) {
+    const std::string frame = std::string(k) == "frame " ? "frame " + std::to_string(frames - 1) + " " : k;
+    const std::string line = "reader Xdmf3ReaderS frames " + std::to_string(frames) + " " + frame + "points " +
+                             std::to_string(balls) + " radius True";
+    EXPECT_NE(pv.out.find(line), std::string::npos) << "expected: " << line << "\n" << pv.out;
+  }
+  // At t = 0 nothing moves; at the end the dropped grains do.
+  EXPECT_NE(pv.out.find("frame 0 points " + std::to_string(balls) + " radius True speed 0.0"), std::string::npos) << pv.out;
+  EXPECT_EQ(pv.out.find("frame " + std::to_string(frames - 1) + " points " + std::to_string(balls) + " radius True speed 0.0\n"),
+            std::string::npos) << pv.out;
+}
+
 }  // namespace
 }  // namespace sheetflow

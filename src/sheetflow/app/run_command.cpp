@@ -191,7 +191,7 @@ int run(const RunOptions& a) {
   }
   std::cout << "results: " << dir.string() << "/ (case.resolved.toml, timeseries.csv, final_state.csv, summary.json"
             << (fluid ? ", fluid_profiles.csv, fluid_series.csv" : "")
-            << (snapshots ? ", snapshots.h5, snapshots.xdmf" : "") << ")\n";
+            << (snapshots ? ", snapshots.h5, snapshots.xdmf/.xmf" : "") << ")\n";
   return 0;
 }
 

@@ -176,7 +176,7 @@ int run(const RunOptions& a) {
   if (!a.no_plot) run_plot_script("plot_sheet_flow.py", dir);
   std::cout << "results: " << dir.string()
             << "/ (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, "
-            << (snapshots ? "snapshots.h5, snapshots.xdmf, " : "") << "flux.png, profiles.png)\n";
+            << (snapshots ? "snapshots.h5, snapshots.xdmf/.xmf, " : "") << "flux.png, profiles.png)\n";
   return 0;
 }
 

@@ -309,11 +309,13 @@ void SnapshotWriter::finish(const Simulation& sim) {
   write_snapshot_xdmf(path_, xdmf_of(path_), times_, balls);
 }
 
-void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<double>& times,
-                         std::size_t balls) {
-  const std::size_t frames = times.size(), n = balls;
-  // Relative: the folder can be moved or copied.
-  const std::string h5 = std::filesystem::path(h5_path).filename().string();
+namespace {
+
+// One description of the frames. ParaView has two XDMF readers that agree on no way of pointing at one frame of
+// a [frames, balls, 3] dataset: the legacy "XDMF Reader" takes a HyperSlab DataItem, which the Xdmf3 readers
+// (ParaView's default) load as empty; they take the slab in the path (file:/set|start:stride:count:dims).
+std::string xdmf_text(const std::string& h5, const std::vector<double>& times, std::size_t n, bool xdmf3) {
+  const std::size_t frames = times.size();
   auto fixed = [&](const std::string& set, const char* type, int precision) {
     std::ostringstream o;
     o << "<DataItem Dimensions=\"" << n << "\" NumberType=\"" << type << "\" Precision=\"" << precision
@@ -322,6 +324,11 @@ void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_pat
   };
   auto frame = [&](const std::string& set, hsize_t k) {
     std::ostringstream o;
+    if (xdmf3) {
+      o << "<DataItem Dimensions=\"" << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5
+        << ":/balls/" << set << "|" << k << " 0 0:1 1 1:1 " << n << " 3:" << frames << " " << n << " 3</DataItem>";
+      return o.str();
+    }
     o << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << n << " 3\" Type=\"HyperSlab\">"
       << "<DataItem Dimensions=\"3 3\" Format=\"XML\">" << k << " 0 0 1 1 1 1 " << n << " 3</DataItem>"
       << "<DataItem Dimensions=\"" << frames << " " << n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
@@ -330,9 +337,10 @@ void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_pat
   };
   std::ostringstream x;
   x.precision(17);
-  x << "<?xml version=\"1.0\" ?>\n<!-- sheetflow " SHEETFLOW_VERSION
-       ": the balls of snapshots.h5 as a time series (ParaView: open, then Glyph > Sphere scaled by radius) -->\n"
-    << "<Xdmf Version=\"2.0\">\n<Domain>\n<Grid Name=\"balls\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  x << "<?xml version=\"1.0\" ?>\n<!-- sheetflow " SHEETFLOW_VERSION ": the balls of " << h5
+    << " as a time series, for ParaView's " << (xdmf3 ? "default Xdmf3 reader" : "legacy XDMF Reader")
+    << " (then Glyph > Sphere scaled by radius_m) -->\n"
+    << "<Xdmf Version=\"" << (xdmf3 ? "3.0" : "2.0") << "\">\n<Domain>\n<Grid Name=\"balls\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (hsize_t k = 0; k < frames; ++k) {
     x << "<Grid Name=\"frame " << k << "\" GridType=\"Uniform\">\n<Time Value=\"" << times[k] << "\"/>\n"
       << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n"
@@ -349,7 +357,18 @@ void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_pat
       << "</Attribute>\n</Grid>\n";
   }
   x << "</Grid>\n</Domain>\n</Xdmf>\n";
-  write_file_atomically(xdmf_path, x.str());
+  return x.str();
+}
+
+}  // namespace
+
+void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<double>& times,
+                         std::size_t balls) {
+  // Relative: the folder can be moved or copied.
+  const std::string h5 = std::filesystem::path(h5_path).filename().string();
+  write_file_atomically(xdmf_path, xdmf_text(h5, times, balls, false));
+  write_file_atomically(std::filesystem::path(xdmf_path).replace_extension(".xmf").string(),
+                        xdmf_text(h5, times, balls, true));
 }
 
 }  // namespace sheetflow

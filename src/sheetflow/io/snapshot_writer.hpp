@@ -60,7 +60,8 @@ class SnapshotWriter final : public Observer {
 };
 
 // Writes `xdmf_path` (atomically) describing the snapshot file `h5_path` (in the same folder) for ParaView: a
-// temporal collection of point sets, one point per ball, with radius, velocity, body, shape and fixed as fields.
+// temporal collection of point sets, one point per ball, with radius, velocity, body, shape and fixed as fields;
+// `xdmf_path` for ParaView's legacy XDMF Reader, and the same name with `.xmf` for its default Xdmf3 readers.
 void write_snapshot_xdmf(const std::string& h5_path, const std::string& xdmf_path, const std::vector<double>& times_s,
                          std::size_t balls);
 
