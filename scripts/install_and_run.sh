@@ -11,5 +11,6 @@ cmake --build build -j"$(nproc)" --target sheetflow
 out=runs/quick
 ./build/sheetflow sheet-flow examples/king1991/quick.toml --output "$out" --overwrite
 echo
-echo "results: $(pwd)/$out/  (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, case.resolved.toml)"
+echo "results: $(pwd)/$out/  (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, case.resolved.toml,"
+echo "         snapshots.h5 with snapshots.xmf for ParaView; formats in docs/OUTPUTS.md)"
 echo "plots:   $(pwd)/$out/flux.png  $(pwd)/$out/profiles.png"
