@@ -1,12 +1,7 @@
 // Checkpoint options and the run record.
 #include "sheetflow/app/run_options.hpp"
 
-#include <toml++/toml.h>
-
-#include <sstream>
-#include <stdexcept>
-
-#include "sheetflow/io/atomic_file.hpp"
+#include "sheetflow/io/run_record.hpp"
 
 namespace sheetflow::app {
 
@@ -25,38 +20,19 @@ void add_checkpoint_options(CLI::App* sub, RunOptions& o) {
 }
 
 void write_run_record(const std::filesystem::path& dir, const RunOptions& o) {
-  toml::table t{{"command", o.command},
-                {"threads", o.threads},
-                {"jobs", static_cast<std::int64_t>(o.jobs)},
-                {"checkpoint_minutes", o.checkpoint_minutes},
-                {"checkpoint_steps", static_cast<std::int64_t>(o.checkpoint_steps)},
-                {"no_plot", o.no_plot}};
-  std::ostringstream text;
-  text << "# How this run was started (sheetflow " SHEETFLOW_VERSION "); `sheetflow resume` reads it.\n" << t << "\n";
-  write_file_atomically((dir / "run.toml").string(), text.str());
+  sheetflow::write_run_record(dir, RunRecord{o.command, o.threads, o.jobs, o.checkpoint_minutes, o.checkpoint_steps,
+                                             o.no_plot});
 }
 
 RunOptions read_run_record(const std::filesystem::path& dir) {
-  const std::filesystem::path file = dir / "run.toml";
-  if (!std::filesystem::exists(file))
-    throw std::runtime_error(file.string() + " is missing: " + dir.string() +
-                             " is not a run folder made by this version of sheetflow");
-  toml::table t;
-  try {
-    t = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(file.string() + ": unreadable (" + std::string(e.description()) + ")");
-  }
+  const RunRecord r = sheetflow::read_run_record(dir);
   RunOptions o;
-  const auto command = t["command"].value<std::string>();
-  if (!command || (*command != "run" && *command != "sheet-flow" && *command != "critical-angle"))
-    throw std::runtime_error(file.string() + ": `command` must be run, sheet-flow or critical-angle");
-  o.command = *command;
-  o.threads = static_cast<int>(t["threads"].value_or(std::int64_t{1}));
-  o.jobs = static_cast<unsigned>(t["jobs"].value_or(std::int64_t{1}));
-  o.checkpoint_minutes = t["checkpoint_minutes"].value_or(10.0);
-  o.checkpoint_steps = static_cast<std::uint64_t>(t["checkpoint_steps"].value_or(std::int64_t{0}));
-  o.no_plot = t["no_plot"].value_or(false);
+  o.command = r.command;
+  o.threads = r.threads;
+  o.jobs = r.jobs;
+  o.checkpoint_minutes = r.checkpoint_minutes;
+  o.checkpoint_steps = r.checkpoint_steps;
+  o.no_plot = r.no_plot;
   return o;
 }
 
