@@ -134,12 +134,12 @@ int run(const RunOptions& a) {
   std::optional<FluidWriter> fluid;
   std::optional<SnapshotWriter> snapshots;
   const std::string ts = (dir / "timeseries.csv").string();
-  const std::string fp = (dir / "fluid_profiles.csv").string(), fs_ = (dir / "fluid_series.csv").string();
+  const std::string profiles = (dir / "fluid_profiles.csv").string(), fluid_series = (dir / "fluid_series.csv").string();
   const SnapshotFileInfo info{spec.title, resolved};
   if (resume) series.emplace(ts, resume->timeseries_bytes); else series.emplace(ts);
   std::vector<Observer*> observers{&*series};
   if (sim->fluid()) {
-    if (resume) fluid.emplace(fp, fs_, resume->fluid); else fluid.emplace(fp, fs_);
+    if (resume) fluid.emplace(profiles, fluid_series, resume->fluid); else fluid.emplace(profiles, fluid_series);
     observers.push_back(&*fluid);
   }
   if (spec.output.snapshot_interval_s > 0.0) {
