@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -57,11 +57,28 @@ std::string tiny_case() {
          "[output]\ninterval_s = 0.005\nsnapshot_interval_s = 0.005\n";
 }
 
-// The integer after `key` at the start of a line of `text`, or -1.
+// The integer after `key ` at the start of a line of `text`, or -1. (No <regex>: GCC 12 warns inside it
+// under the sanitizer build's -Werror.)
 long number_after(const std::string& text, const std::string& key) {
-  const std::regex pattern("(^|\\n)" + key + " ([0-9]+)");
-  std::smatch m;
-  return std::regex_search(text, m, pattern) ? std::stol(m[2].str()) : -1;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + " ", 0) == 0) {
+      try {
+        return std::stol(line.substr(key.size() + 1));
+      } catch (const std::exception&) {
+        return -1;
+      }
+    }
+  return -1;
+}
+
+// From the line "time: T s (frame K of F)": T, K and F; false if there is none.
+bool frame_line(const std::string& text, double& t, long& k, long& f) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("time: ", 0) == 0 && std::sscanf(line.c_str(), "time: %lf s (frame %ld of %ld)", &t, &k, &f) == 3)
+      return true;
+  return false;
 }
 
 TEST(ParaView, OpensTheSnapshotsOfARunAndRendersEveryBall) {
@@ -89,12 +106,12 @@ TEST(ParaView, OpensTheSnapshotsOfARunAndRendersEveryBall) {
   ASSERT_EQ(pv.exit_code, 0) << "stdout:\n" << pv.out << "\nstderr:\n" << pv.err;
   EXPECT_EQ(number_after(pv.out, "points:"), balls) << "every ball is a point of the frame read\n" << pv.out;
   EXPECT_EQ(number_after(pv.out, "balls:"), balls) << pv.out;
-  std::smatch frame;
-  ASSERT_TRUE(std::regex_search(pv.out, frame, std::regex("time: ([0-9.e+-]+) s \\(frame ([0-9]+) of ([0-9]+)\\)")))
-      << pv.out;
-  EXPECT_GE(std::stol(frame[3].str()), 5) << "a frame every 5 ms over 0.02 s, the first at t = 0\n" << pv.out;
-  EXPECT_EQ(std::stol(frame[2].str()), std::stol(frame[3].str()) - 1) << "the last frame by default\n" << pv.out;
-  EXPECT_NEAR(std::stod(frame[1].str()), 0.02, 1e-4) << "the end of the run\n" << pv.out;
+  double frame_time = 0.0;
+  long frame = -1, frames = -1;
+  ASSERT_TRUE(frame_line(pv.out, frame_time, frame, frames)) << pv.out;
+  EXPECT_GE(frames, 5) << "a frame every 5 ms over 0.02 s, the first at t = 0\n" << pv.out;
+  EXPECT_EQ(frame, frames - 1) << "the last frame by default\n" << pv.out;
+  EXPECT_NEAR(frame_time, 0.02, 1e-4) << "the end of the run\n" << pv.out;
   EXPECT_NE(pv.out.find("wrote: " + (out / "side.png").string()), std::string::npos) << pv.out;
 
   // A PNG of the requested size: the signature, then the IHDR chunk with width and height (big-endian).
