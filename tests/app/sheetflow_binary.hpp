@@ -16,12 +16,13 @@ struct RunResult {
   std::string out, err;
 };
 
-// Runs `sheetflow ARGS` with `dir` as working directory.
-inline RunResult sheetflow_in(const std::filesystem::path& dir, const std::string& args) {
+// Runs a shell command with `dir` as working directory, keeping its exit code, stdout and stderr.
+inline RunResult shell_in(const std::filesystem::path& dir, const std::string& command) {
   const std::filesystem::path out = dir / ".stdout.txt", err = dir / ".stderr.txt";
-  const std::string command = "cd '" + dir.string() + "' && '" + SHEETFLOW_BINARY + "' " + args + " >'" + out.string() +
-                              "' 2>'" + err.string() + "'";
-  const int status = std::system(command.c_str());
+  std::string full = "cd '";
+  full += dir.string();
+  full += "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(full.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_text(out);
@@ -29,6 +30,15 @@ inline RunResult sheetflow_in(const std::filesystem::path& dir, const std::strin
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+// Runs `sheetflow ARGS` with `dir` as working directory.
+inline RunResult sheetflow_in(const std::filesystem::path& dir, const std::string& args) {
+  std::string command = "'";  // appended piece by piece: GCC 12 misreports "literal" + std::string as -Wrestrict
+  command += SHEETFLOW_BINARY;
+  command += "' ";
+  command += args;
+  return shell_in(dir, command);
 }
 
 }  // namespace sheetflow::testing

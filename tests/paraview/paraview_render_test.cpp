@@ -25,19 +25,7 @@ using testing::sheetflow_in;
 using testing::TempFolder;
 using testing::write_text;
 
-// Runs a shell command with stdout and stderr to files; its exit code and output.
-RunResult shell(const fs::path& dir, const std::string& command) {
-  const fs::path out = dir / ".shell_stdout.txt", err = dir / ".shell_stderr.txt";
-  const std::string full = "cd '" + dir.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(full.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+RunResult shell(const fs::path& dir, const std::string& command) { return testing::shell_in(dir, command); }
 
 bool on_path(const std::string& program) {
   return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;

@@ -13,17 +13,9 @@ namespace sheetflow {
 
 namespace {
 
+// The shared run-time guards (a grain through the base included: the box floor is the base plane).
 void check_state(const Simulation& sim) {
   if (const auto bad = find_unsound_state(sim)) throw std::runtime_error(*bad);
-  const Bodies& b = sim.world().bodies;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (!b.frozen(i) && b.position[i].z < 0.0) {
-      std::ostringstream m;
-      m << "body " << i << " went through the base (z = " << b.position[i].z
-        << " m): the contacts are too soft for the flow; raise material.normal_stiffness_N_per_m or lower the time step";
-      throw std::runtime_error(m.str());
-    }
-  }
 }
 
 void put_cycle(BinaryOut& o, const CycleRecord& c) {
