@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/protocols/critical_angle.hpp"
@@ -103,10 +104,16 @@ TEST(CriticalAngle, ATiltStoppedAfterEveryHoldAndRestoredFromItsCheckpointEndsAs
   std::string saved_bed, saved_stable, saved_progress;
   TiltControl control;
   control.stop_requested = []() { return true; };
-  control.save = [&](const TiltProgress& p, const Simulation* stable) {
-    saved_progress = p.encode();
-    saved_bed = checkpoint_bytes(*sim, "");
-    saved_stable = stable ? checkpoint_bytes(*stable, "") : "";
+  control.encode = [&](const TiltProgress& p, const Simulation* stable) {
+    BinaryOut o;
+    o.put(p.encode());
+    o.put(checkpoint_bytes(*sim, ""));
+    o.put(stable ? checkpoint_bytes(*stable, "") : std::string());
+    return o.bytes();
+  };
+  control.save = [&](const std::string& bytes) {
+    BinaryIn in(bytes, "saved tilt");
+    in.get(saved_progress), in.get(saved_bed), in.get(saved_stable);
   };
   TiltResult split;
   bool finished = protocol.run(*sim, split, {}, control);

@@ -330,6 +330,31 @@ TEST(SceneBuilder, DomainTooSmallOnceTheSkinIsAddedIsRefusedBeforeRunning) {
   }
 }
 
+// 200 spheres of 1 mm in 10 x 10 mm: 1.05e-7 m^3 of grains, packed at c = 0.6 a bed 1.75 mm deep.
+CaseSpec bed_under_a_column(std::size_t slabs) {
+  CaseSpec c = box_case(0.01, 0.01, 0.02);
+  c.grains.push_back(group(200, ShapeKind::sphere, 0.001, Placement::lattice, 0.0, 0.02));
+  c.fluid.emplace();
+  c.fluid->column.slabs = slabs;
+  c.fluid->column.slab_thickness_m = 1e-3;
+  return c;
+}
+
+TEST(SceneBuilder, AFluidColumnLowerThanTheSettledBedIsRefusedNamingFluidSlabs) {
+  const CaseSpec low = bed_under_a_column(1);  // 1 mm of water over a 1.75 mm bed
+  try {
+    make_simulation(low, build_world(low));
+    FAIL() << "a 1 mm column over a 1.75 mm bed was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("fluid.slabs: the fluid column (1 slabs x 0.001 m = 0.001 m) does not cover the bed", 0), 0u) << m;
+    EXPECT_NE(m.find("settle to about 0.00174533 m"), std::string::npos) << m;  // 200 (pi/6) d^3 / (1e-4 m^2 x 0.6)
+    EXPECT_NE(m.find("Raise fluid.slabs to at least 3"), std::string::npos) << m;
+  }
+  const CaseSpec covered = bed_under_a_column(2);  // 2 mm: just above the bed
+  EXPECT_NO_THROW(make_simulation(covered, build_world(covered)));
+}
+
 TEST(SceneBuilder, TimeStepIsContactDurationOfTheTwoLightestMobileBodiesOverStepsPerContact) {
   CaseSpec c = box_case(0.012, 0.012, 0.03);
   c.fixed_layer = {0.0004, 0.0002, 0.0004};  // fixed balls lighter than any grain: must not count

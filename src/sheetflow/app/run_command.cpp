@@ -16,6 +16,7 @@
 #include "sheetflow/app/run_options.hpp"
 #include "sheetflow/app/stop_signal.hpp"
 #include "sheetflow/app/threads_option.hpp"
+#include "sheetflow/io/atomic_file.hpp"
 #include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/io/snapshot_writer.hpp"
@@ -155,16 +156,17 @@ int run(const RunOptions& a) {
   StopOnSignal stop_on_signal;
   control.stop_at_s = a.stop_at_s;
   control.stop_requested = []() { return StopOnSignal::requested(); };
-  control.checkpoint = [&](std::uint64_t steps) {
+  control.encode_checkpoint = [&](std::uint64_t steps) {
     RunPosition p;
     p.steps = steps;
     p.timeseries_bytes = series->size();
     if (fluid) p.fluid = fluid->sizes();
-    if (snapshots) {
-      snapshots->flush();
-      p.snapshots = snapshots->resume_state();
-    }
-    write_checkpoint(checkpoint.string(), *sim, p.encode());
+    if (snapshots) p.snapshots = snapshots->resume_state();
+    return checkpoint_bytes(*sim, p.encode());
+  };
+  control.save_checkpoint = [&](const std::string& bytes) {
+    if (snapshots) snapshots->flush();  // every frame the checkpoint counts is on disk
+    write_file_atomically(checkpoint.string(), bytes);
   };
   Progress progress("run", spec.time.duration_s, a.quiet);
   TimedRunResult result;
@@ -173,6 +175,7 @@ int run(const RunOptions& a) {
   } catch (...) {
     // Kept for diagnosis under another name: a state with NaN in it is not a valid initial state.
     write_state_file((dir / "failed_state.csv").string(), sim->world());
+    report_failed_run(dir);
     throw;
   }
   if (!result.finished) {

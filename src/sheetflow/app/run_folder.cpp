@@ -2,6 +2,7 @@
 #include "sheetflow/app/run_folder.hpp"
 
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -71,6 +72,16 @@ std::filesystem::path prepare_run_folder(const std::string& dir, const std::stri
     throw std::runtime_error("output folder " + dir + " is not writable: " + e.what());
   }
   return p;
+}
+
+void report_failed_run(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::cerr << "sheetflow: the run stopped; " << dir.string()
+            << "/ keeps the outputs written so far (unfinished files end in .partial), failed_state.csv (the state "
+               "at the stop)";
+  if (fs::exists(dir / "checkpoint.bin"))
+    std::cerr << " and checkpoint.bin (the last state that passed the run-time guards)";
+  std::cerr << ".\n";
 }
 
 }  // namespace sheetflow::app

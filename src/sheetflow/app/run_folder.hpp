@@ -12,6 +12,10 @@ namespace sheetflow::app {
 std::filesystem::path prepare_run_folder(const std::string& dir, const std::string& resolved_case, bool overwrite,
                                          bool* replaced_other = nullptr);
 
+// After a run stopped on an error (a run-time guard): says on stderr what the folder now holds — the
+// outputs up to the last sound output time (`.partial`), failed_state.csv, and checkpoint.bin if one was saved.
+void report_failed_run(const std::filesystem::path& dir);
+
 void write_text_atomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace sheetflow::app

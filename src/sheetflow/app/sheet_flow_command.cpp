@@ -15,6 +15,7 @@
 #include "sheetflow/app/threads_option.hpp"
 #include "sheetflow/io/binary_stream.hpp"
 #include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/atomic_file.hpp"
 #include "sheetflow/io/checkpoint.hpp"
 #include "sheetflow/io/sheet_flow_writer.hpp"
 #include "sheetflow/io/snapshot_writer.hpp"
@@ -124,15 +125,18 @@ int run(const RunOptions& a) {
   control.checkpoint_every = {a.checkpoint_steps, 60.0 * a.checkpoint_minutes};
   StopOnSignal stop_on_signal;
   control.stop_requested = []() { return StopOnSignal::requested(); };
-  control.checkpoint = [&](const SheetFlowState& st) {
+  control.encode_checkpoint = [&](const SheetFlowState& st) {
     BinaryOut blob;
     blob.put(st.encode());
     blob.put(writer->sizes());
-    if (snapshots) snapshots->flush();
     const SnapshotWriter::Resume sr = snapshots ? snapshots->resume_state() : SnapshotWriter::Resume{};
     blob.put(sr.frames);
     blob.put(sr.next_time_s);
-    write_checkpoint(checkpoint.string(), *sim, blob.bytes());
+    return checkpoint_bytes(*sim, blob.bytes());
+  };
+  control.save_checkpoint = [&](const std::string& bytes) {
+    if (snapshots) snapshots->flush();  // every frame the checkpoint counts is on disk
+    write_file_atomically(checkpoint.string(), bytes);
   };
   Progress progress("sheet-flow", total_s, a.quiet);
   SheetFlowResult r;
@@ -140,6 +144,7 @@ int run(const RunOptions& a) {
     r = run_sheet_flow(*sim, s, sink, &progress, control);
   } catch (...) {
     write_state_file((dir / "failed_state.csv").string(), sim->world());
+    report_failed_run(dir);
     throw;
   }
   if (!r.finished) {

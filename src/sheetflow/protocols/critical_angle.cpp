@@ -135,12 +135,14 @@ CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const Critical
     settle.resume_steps = state.settle_steps;
     settle.checkpoint_every = control.every;
     settle.stop_requested = control.stop_requested;
-    settle.checkpoint = [&](std::uint64_t steps) {
-      if (!control.save) return;
-      JobState j;
-      j.settle_steps = steps;
-      control.save(checkpoint_bytes(*sim, j.encode()));
-    };
+    if (control.save) {
+      settle.encode_checkpoint = [&](std::uint64_t steps) {
+        JobState j;
+        j.settle_steps = steps;
+        return checkpoint_bytes(*sim, j.encode());
+      };
+      settle.save_checkpoint = control.save;
+    }
     // Polled a hundred times in the settling; the trajectory does not depend on how the steps are grouped.
     if (!run_for_duration(*sim, a.settle_s, a.settle_s / 100.0, {}, nullptr, settle).finished) return done(false);
   }
@@ -149,14 +151,16 @@ CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const Critical
   tilt.resume_stable = stable.get();
   tilt.stop_requested = control.stop_requested;
   tilt.save_due = [&]() { return schedule.due(sim->world().step); };
-  tilt.save = [&](const TiltProgress& p, const Simulation* st) {
-    if (!control.save) return;
-    JobState j;
-    j.tilting = 1;
-    j.tilt = p.encode();
-    if (st) j.stable = checkpoint_bytes(*st, "");
-    control.save(checkpoint_bytes(*sim, j.encode()));
-  };
+  if (control.save) {
+    tilt.encode = [&](const TiltProgress& p, const Simulation* st) {
+      JobState j;
+      j.tilting = 1;
+      j.tilt = p.encode();
+      if (st) j.stable = checkpoint_bytes(*st, "");
+      return checkpoint_bytes(*sim, j.encode());
+    };
+    tilt.save = control.save;
+  }
   const bool finished = TiltProtocol(tilt_settings(a, out.d_n_m), g).run(*sim, out.tilt, on_hold, tilt);
   return done(finished);
 }

@@ -13,9 +13,13 @@ namespace sheetflow {
 
 namespace {
 
-// The shared run-time guards (a grain through the base included: the box floor is the base plane).
-void check_state(const Simulation& sim) {
-  if (const auto bad = find_unsound_state(sim)) throw std::runtime_error(*bad);
+// The shared run-time guards (a grain through the base included: the box floor is the base plane). On a
+// stop the last sound state's checkpoint is saved first.
+void check_state(const Simulation& sim, const SheetFlowControl& control, const std::string& sound) {
+  if (const auto bad = find_unsound_state(sim)) {
+    if (control.save_checkpoint && !sound.empty()) control.save_checkpoint(sound);
+    throw std::runtime_error(*bad);
+  }
 }
 
 void put_cycle(BinaryOut& o, const CycleRecord& c) {
@@ -112,6 +116,9 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
   r.forcing_start_s = forcing_start;
   const std::uint64_t first_step = st.step;
   CheckpointSchedule schedule(control.checkpoint_every, st.step);
+  const bool checkpointing = control.encode_checkpoint && control.save_checkpoint;
+  std::string sound;  // the checkpoint of the latest state that passed the guards
+  if (checkpointing) sound = control.encode_checkpoint(st);
   const std::size_t phases = s.profile_phases;
   bool stopped = false;
   while (st.step < stop_step && !stopped) {
@@ -157,14 +164,17 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
     const bool stopping = (done == stop_step && stop_step < total_steps) ||
                           (output && done < total_steps && control.stop_requested && control.stop_requested());
     if (output) {
-      check_state(sim);
+      check_state(sim, control, sound);
       sample();
       if (progress) progress->update(sim.world().time - t0, done);
     }
-    if (stopping) check_state(sim);
-    if (control.checkpoint && ((output && done < total_steps && schedule.due(done)) || stopping)) {
-      control.checkpoint(st);
-      schedule.restart(done);
+    if (stopping) check_state(sim, control, sound);
+    if (checkpointing && (output || stopping)) {
+      sound = control.encode_checkpoint(st);
+      if ((output && done < total_steps && schedule.due(done)) || stopping) {
+        control.save_checkpoint(sound);
+        schedule.restart(done);
+      }
     }
     stopped = stopping;
   }

@@ -70,7 +70,11 @@ struct SheetFlowControl {
   const SheetFlowState* resume = nullptr;  // continue from this state (the Simulation restored with it)
   double stop_at_s = 0.0;                  // 0: run to the end
   CheckpointEvery checkpoint_every;        // steps and/or wall-clock seconds; none: only at a stop
-  std::function<void(const SheetFlowState&)> checkpoint;
+  // `encode_checkpoint` gives the checkpoint of the current state (called at the start and at every output
+  // time that passed the run-time guards); `save_checkpoint` writes one. A guard stop saves the last sound
+  // state's checkpoint before it throws: the final checkpoint is at most one output interval old.
+  std::function<std::string(const SheetFlowState&)> encode_checkpoint;
+  std::function<void(const std::string& checkpoint)> save_checkpoint;
   // Polled at every output time: true stops the run there with a checkpoint (SIGINT, SIGTERM).
   std::function<bool()> stop_requested;
 };

@@ -143,6 +143,27 @@ bool TiltProtocol::run(Simulation& sim, TiltResult& result, const HoldCallback& 
     p.from_deg = s_.start_deg - s_.step_deg;
   }
   TiltResult& r = p.result;
+  const bool checkpointing = c.encode && c.save;
+  std::string sound;  // the checkpoint of the latest state that passed the guards
+  const auto keep_sound = [&]() {
+    if (checkpointing) sound = c.encode(p, stable ? &*stable : nullptr);
+  };
+  keep_sound();
+  try {
+    run_stages(sim, p, stable, on_hold, c, keep_sound, sound);
+  } catch (...) {
+    if (checkpointing) c.save(sound);  // the final checkpoint: the last sound state
+    throw;
+  }
+  result = r;
+  return p.stage == Stage::done;
+}
+
+void TiltProtocol::run_stages(Simulation& sim, TiltProgress& p, std::optional<Simulation>& stable,
+                              const HoldCallback& on_hold, const TiltControl& c,
+                              const std::function<void()>& keep_sound, const std::string& sound) const {
+  using Stage = TiltProgress::Stage;
+  TiltResult& r = p.result;
   while (p.stage != Stage::done) {
     if (p.stage == Stage::bracket) {
       const double angle = s_.start_deg + p.k * s_.coarse_step_deg;
@@ -194,15 +215,11 @@ bool TiltProtocol::run(Simulation& sim, TiltResult& result, const HoldCallback& 
       }
     }
     if (p.stage == Stage::done) break;
+    keep_sound();
     const bool stop = c.stop_requested && c.stop_requested();
-    if (c.save && (stop || (c.save_due && c.save_due()))) c.save(p, stable ? &*stable : nullptr);
-    if (stop) {
-      result = r;
-      return false;
-    }
+    if (c.save && !sound.empty() && (stop || (c.save_due && c.save_due()))) c.save(sound);
+    if (stop) return;
   }
-  result = r;
-  return true;
 }
 
 }  // namespace sheetflow

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "sheetflow/engine/simulation.hpp"
@@ -81,7 +82,10 @@ struct TiltControl {
   const TiltProgress* resume = nullptr;  // continue from here (the Simulation restored with it)
   Simulation* resume_stable = nullptr;   // bracketing: the restored stable state (moved from)
   std::function<bool()> save_due;        // asked after every hold
-  std::function<void(const TiltProgress&, const Simulation* stable)> save;
+  // The checkpoint of the current state (at the start and after every hold that passed the run-time
+  // guards), and its writer. A guard stop inside a hold saves the last sound one before it throws.
+  std::function<std::string(const TiltProgress&, const Simulation* stable)> encode;
+  std::function<void(const std::string& checkpoint)> save;
   std::function<bool()> stop_requested;  // true: save and stop after this hold
 };
 
@@ -98,6 +102,9 @@ class TiltProtocol {
  private:
   bool hold_at(Simulation& sim, double angle_deg, HoldRecord::Phase phase, TiltResult& result,
                const HoldCallback& on_hold) const;
+  // The loop of holds (returns when done or stopped); `keep_sound` refreshes `sound` after a sound hold.
+  void run_stages(Simulation& sim, TiltProgress& p, std::optional<Simulation>& stable, const HoldCallback& on_hold,
+                  const TiltControl& c, const std::function<void()>& keep_sound, const std::string& sound) const;
 
   TiltSettings s_;
   double g_;

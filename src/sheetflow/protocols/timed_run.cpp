@@ -23,6 +23,9 @@ TimedRunResult run_for_duration(Simulation& sim, double duration_s, double inter
   if (!control.resume)
     for (Observer* o : observers) o->observe(sim);
   CheckpointSchedule schedule(control.checkpoint_every, done);
+  const bool checkpointing = control.encode_checkpoint && control.save_checkpoint;
+  std::string sound;  // the checkpoint of the latest state that passed the guards
+  if (checkpointing) sound = control.encode_checkpoint(done);
   TimedRunResult r;
   while (done < total) {
     // Outputs stay on the multiples of `every` since the run's start, whatever the resumes.
@@ -30,7 +33,7 @@ TimedRunResult run_for_duration(Simulation& sim, double duration_s, double inter
     sim.run_steps(n);
     done += n;
     if (const auto bad = find_unsound_state(sim)) {
-      for (Observer* o : observers) o->finish(sim);
+      if (checkpointing) control.save_checkpoint(sound);
       throw std::runtime_error(*bad);
     }
     if (progress) progress->update(sim.world().time - t0, done);
@@ -38,7 +41,10 @@ TimedRunResult run_for_duration(Simulation& sim, double duration_s, double inter
     for (Observer* o : observers) o->observe(sim);
     const bool stopping = (control.stop_at_s > 0.0 && static_cast<double>(done) * dt >= control.stop_at_s - 0.5 * dt) ||
                           (control.stop_requested && control.stop_requested());
-    if (control.checkpoint && (schedule.due(done) || stopping)) control.checkpoint(done);
+    if (checkpointing) {
+      sound = control.encode_checkpoint(done);
+      if (schedule.due(done) || stopping) control.save_checkpoint(sound);
+    }
     if (stopping) {
       r.finished = false;
       break;

@@ -103,7 +103,17 @@ void place_lattice(World& w, const GrainGroupSpec& g, std::size_t gi, const std:
   const int ny = static_cast<int>(std::floor(w.box.length_y() / spacing));
   const double z_top = g.z_max_m.value();
   const int nz = static_cast<int>(std::floor((z_top - g.z_min_m) / spacing));
-  const std::size_t sites = static_cast<std::size_t>(std::max(0, nx)) * std::max(0, ny) * std::max(0, nz);
+  // Too small for a single grain: say which length, rather than "0 sites".
+  if (nx < 1 || ny < 1) {
+    const bool x = nx < 1;
+    std::ostringstream m;
+    m << (x ? "domain.length_x_m" : "domain.length_y_m") << ": the periodic length "
+      << (x ? w.box.length_x() : w.box.length_y()) << " m is shorter than one grain of grains[" << gi
+      << "] (its lattice spacing is " << spacing << " m); enlarge the domain or use smaller grains";
+    throw std::invalid_argument(m.str());
+  }
+  if (nz < 1) throw std::invalid_argument(group_key(gi, "z_max_m") + ": the region is thinner than one grain");
+  const std::size_t sites = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   if (sites < g.count) {
     std::ostringstream m;
     m << group_key(gi, "count") << ": " << g.count << " bodies do not fit the lattice of the region: it holds "
@@ -329,7 +339,27 @@ EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
   return s;
 }
 
+// The column must reach above the bed it carries: the top of the bed once settled is estimated from the
+// solid volume of every body (fixed ones included) packed at the column's packed concentration.
+void check_column_covers_bed(const FluidSpec& f, const World& w) {
+  double solid_m3 = 0.0;
+  for (const double v : w.bodies.volume) solid_m3 += v;
+  const FluidColumnSettings& col = f.column;
+  const double bed_top_m = solid_m3 / (w.box.plan_area() * col.packed_concentration);  // above the floor
+  const double top_m = static_cast<double>(col.slabs) * col.slab_thickness_m;
+  if (top_m > bed_top_m) return;
+  const auto needed = static_cast<long long>(std::ceil(1.5 * bed_top_m / col.slab_thickness_m));
+  std::ostringstream m;
+  m << "fluid.slabs: the fluid column (" << col.slabs << " slabs x " << col.slab_thickness_m << " m = " << top_m
+    << " m) does not cover the bed: its bodies would settle to about " << bed_top_m
+    << " m (solid volume over the footprint at fluid.packed_concentration = " << col.packed_concentration
+    << "). Raise fluid.slabs to at least " << needed
+    << " (half a bed depth of clear water above it) or fluid.slab_thickness_m, or use fewer grains.";
+  throw std::invalid_argument(m.str());
+}
+
 std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, EngineSetup* setup_out, int threads) {
+  if (spec.fluid && !world.bodies.volume.empty()) check_column_covers_bed(*spec.fluid, world);
   EngineSetup s = engine_setup(spec, world);
   s.options.threads = threads;
   if (setup_out) *setup_out = s;
