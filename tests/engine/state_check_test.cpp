@@ -65,5 +65,18 @@ TEST(SoundState, ANonFiniteStateIsNamedFirst) {
   EXPECT_NE(why->find("body 1 has a non-finite velocity"), std::string::npos) << *why;
 }
 
+TEST(SoundState, ANonFiniteFluidVelocityIsNamedWithItsSlab) {
+  World w = testing::empty_world({0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, {0.0, 0.0, -9.81});
+  FluidColumnSettings c;
+  c.slabs = 10;
+  FluidColumn column(c);
+  column.velocity()[3] = std::numeric_limits<double>::infinity();
+  Simulation s(std::move(w), ContactLaw{LinearSpringDashpot{LinearSpringDashpotParams{}}}, EngineOptions{1e-6, 1e-4, {}},
+               FluidCoupling(std::move(column), FreeStream::sine(1.0, 1.0), CouplingSettings{}));
+  const auto why = find_unsound_state(s);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_EQ(why->rfind("slab 3 of the fluid column has a non-finite velocity at step 0 (t = 0 s): ", 0), 0u) << *why;
+}
+
 }  // namespace
 }  // namespace sheetflow

@@ -1,6 +1,7 @@
-// NaN/Inf detection over the body state.
+// Run-time guards over the body state and the fluid column.
 #include "sheetflow/engine/state_check.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace sheetflow {
@@ -29,6 +30,17 @@ std::optional<std::string> find_unsound_state(const Simulation& sim, const Sound
   std::ostringstream m;
   m << " at step " << w.step << " (t = " << w.time << " s): ";
   const std::string when = m.str();
+  if (const FluidCoupling* f = sim.fluid()) {
+    const auto u = f->column().velocity();
+    for (std::size_t k = 0; k < u.size(); ++k)
+      if (!std::isfinite(u[k])) {
+        std::ostringstream o;
+        o << "slab " << k << " of the fluid column has a non-finite velocity" << when
+          << "the grains' drag or added mass is too strong for the time step. Raise time.steps_per_contact or "
+             "lower time.dt_s.";
+        return o.str();
+      }
+  }
   const double overlap = sim.contact_stats().max_overlap_ratio;
   if (overlap > limits.max_overlap_over_d) {
     std::ostringstream o;

@@ -18,7 +18,7 @@ struct SoundStateLimits {
   double max_speed_m_per_s = 100.0; // any mobile body (grains in these flows move at ~1 m/s)
 };
 
-// The non-finite check, then: a contact overlap above the limit (soft contacts or too long a step), a
+// The non-finite check (bodies, then the fluid column's slab velocities), then: a contact overlap above the limit (soft contacts or too long a step), a
 // mobile body below the box floor (tunnelled through the base) or above its top, or one faster than the
 // limit (energy blowing up). The description names the step, time, body and the likely cause.
 std::optional<std::string> find_unsound_state(const Simulation& sim, const SoundStateLimits& limits = {});
