@@ -121,8 +121,11 @@ TEST(Resume, ARunKilledAtRandomMomentsAndResumedEndsAsIfNeverStopped) {
   const std::string bin = SHEETFLOW_BINARY;
   for (int k = 0; k < 4; ++k) {
     const std::string start = k == 0 ? "run -q case.toml -o parts --checkpoint-steps 1500" : "resume -q parts";
+    // The delay counts from the moment the run folder is made (run.toml written), so that a loaded
+    // machine's slow start does not turn the first kill into one before the run existed.
     const std::string cmd = "cd '" + tmp.path().string() + "' && { '" + bin + "' " + start +
-                            " >/dev/null 2>&1 & pid=$!; sleep " + std::to_string(delay_ms(rng) / 1000.0) +
+                            " >/dev/null 2>&1 & pid=$!; while [ ! -f parts/run.toml ] && kill -0 $pid 2>/dev/null; "
+                            "do sleep 0.02; done; sleep " + std::to_string(delay_ms(rng) / 1000.0) +
                             "; kill -KILL $pid 2>/dev/null; wait $pid; } ; true";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
   }

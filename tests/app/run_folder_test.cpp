@@ -67,5 +67,14 @@ TEST(RunFolder, AFolderHoldingAnotherCaseIsRefusedUnlessOverwritten) {
   EXPECT_EQ(refusal(dir, "title = \"b\"\n", true), "");
 }
 
+TEST(RunFolder, AFolderMovedElsewhereStillHoldsTheSameCase) {
+  testing::TempFolder tmp;
+  const std::string dir = (tmp.path() / "moved").string();
+  // Written where it was first run; the resolved case names that folder.
+  ASSERT_EQ(refusal(dir, "title = \"a\"\n[output]\ndirectory = \"runs/first\"\n"), "");
+  EXPECT_EQ(refusal(dir, "title = \"a\"\n[output]\ndirectory = \"moved\"\n"), "")
+      << "only output.directory differs: the same case";
+}
+
 }  // namespace
 }  // namespace sheetflow::app

@@ -13,12 +13,13 @@ namespace sheetflow::app {
 
 namespace {
 
-// The resolved case without its comment lines (which name the program version).
+// The resolved case without its comment lines (which name the program version) and without
+// output.directory (a run folder copied or moved elsewhere still holds the same case).
 std::string case_body(const std::string& text) {
   std::istringstream in(text);
   std::string line, out;
   while (std::getline(in, line))
-    if (line.rfind('#', 0) != 0) out += line + "\n";
+    if (line.rfind('#', 0) != 0 && line.rfind("directory = ", 0) != 0) out += line + "\n";
   return out;
 }
 

@@ -186,17 +186,23 @@ void read_free_stream(TomlTableReader& t, FreeStreamSpec& f, const std::string& 
               "missing: a CSV with columns time_s and velocity_m_per_s (a relative path is relative to the case file)");
     f.series_file = resolve_path(*file, base_dir);
     std::vector<std::vector<double>> cols;
+    std::vector<std::size_t> lines;
     try {
-      cols = read_csv_columns(f.series_file, {"time_s", "velocity_m_per_s"}, "free-stream series");
+      cols = read_csv_columns(f.series_file, {"time_s", "velocity_m_per_s"}, "free-stream series", nullptr,
+                              "finite number", &lines);
     } catch (const std::runtime_error& e) {
       t.require(false, "file", e.what());
     }
     f.series_time_s = cols[0];
     f.series_velocity_m_per_s = cols[1];
     t.require(f.series_time_s.size() >= 2, "file", f.series_file + ": needs at least two rows (time_s, velocity_m_per_s)");
-    for (std::size_t k = 1; k < f.series_time_s.size(); ++k)
-      t.require(f.series_time_s[k] > f.series_time_s[k - 1], "file",
-                f.series_file + ": time_s must increase from row to row (row " + std::to_string(k + 1) + " does not)");
+    for (std::size_t k = 1; k < f.series_time_s.size(); ++k) {
+      if (f.series_time_s[k] > f.series_time_s[k - 1]) continue;
+      std::ostringstream m;
+      m << f.series_file << ": time_s must increase from row to row (data row " << k + 1 << ", on line " << lines[k]
+        << ": " << f.series_time_s[k] << " s after " << f.series_time_s[k - 1] << " s)";
+      t.require(false, "file", m.str());
+    }
   }
   t.finish();
 }
@@ -398,6 +404,8 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     c.output.snapshot_interval_s = s->number("snapshot_interval_s", c.output.snapshot_interval_s);
     c.output.directory = s->string("directory").value_or(c.output.directory);
     s->require(c.output.interval_s > 0.0, "interval_s", "must be positive (s)");
+    s->require(!c.output.directory.empty(), "directory",
+               "must not be empty: the folder the run writes (default " + OutputSpec{}.directory + ")");
     s->require(c.output.snapshot_interval_s >= 0.0, "snapshot_interval_s",
                "must be zero (no snapshots) or positive (s)");
     s->finish();

@@ -2,6 +2,7 @@
 #include "sheetflow/io/csv_columns.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,9 +29,14 @@ std::vector<std::string> split(const std::string& line) {
 
 std::vector<std::vector<double>> read_csv_columns(const std::string& path, const std::vector<std::string>& names,
                                                   const std::string& what, bool (*accept)(double),
-                                                  const std::string& expected) {
+                                                  const std::string& expected, std::vector<std::size_t>* row_lines) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the " + what);
+  // A folder opens as a stream that fails on its first read; say so rather than "no rows".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path + ": cannot read the " + what + ": it is a folder");
+  if (row_lines) row_lines->clear();
   std::string line;
   std::size_t line_no = 0;
   std::vector<std::size_t> index;
@@ -57,7 +63,11 @@ std::vector<std::vector<double>> read_csv_columns(const std::string& path, const
                                  (names.size() > 1 ? " (column `" + names[c] + "`)" : ""));
       columns[c].push_back(*v);
     }
+    if (row_lines) row_lines->push_back(line_no);
   }
+  if (in.bad())
+    throw std::runtime_error(path + ": cannot read the " + what + " (read error after line " + std::to_string(line_no) +
+                             ")");
   return columns;
 }
 
