@@ -14,6 +14,7 @@ option(SHEETFLOW_WERROR "Treat warnings as errors" OFF)
 option(SHEETFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHEETFLOW_BUILD_TESTS "Build the test suite" ON)
 option(SHEETFLOW_BUILD_BENCH "Build the benchmarks" ON)
+option(SHEETFLOW_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
 # Portable optimisation: x86-64-v2 runs on every x86-64 machine since ~2009.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
@@ -31,6 +32,16 @@ if(SHEETFLOW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SHEETFLOW_FUZZ)
+  # Coverage for libFuzzer and ASan+UBSan in everything, so that the readers' own code guides the search
+  # and any memory or undefined-behaviour error stops it (fuzz/README.md).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHEETFLOW_FUZZ needs clang (CXX=clang++): libFuzzer is part of LLVM")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -39,6 +50,8 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
 find_package(ZLIB REQUIRED)
+# OpenMPI (Debian libopenmpi-dev): `sheetflow sweep` spreads its cases over the ranks of an mpirun or srun job.
+find_package(MPI REQUIRED COMPONENTS CXX)
 
 # The engine and everything but main(): one library, so tests and benchmarks link what the program runs.
 file(GLOB_RECURSE SHEETFLOW_SOURCES CONFIGURE_DEPENDS src/sheetflow/*.cpp)
@@ -47,6 +60,8 @@ add_library(sheetflow_core STATIC ${SHEETFLOW_SOURCES})
 target_include_directories(sheetflow_core PUBLIC src)
 target_link_libraries(sheetflow_core PUBLIC tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX PkgConfig::HDF5
                       ZLIB::ZLIB PRIVATE sheetflow_warnings)
+# Only app/mpi_ranks.cpp includes mpi.h: nothing else sees MPI.
+target_link_libraries(sheetflow_core PRIVATE MPI::MPI_CXX)
 target_compile_definitions(sheetflow_core PUBLIC SHEETFLOW_VERSION="${PROJECT_VERSION}"
                            SHEETFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -59,4 +74,7 @@ if(SHEETFLOW_BUILD_TESTS)
 endif()
 if(SHEETFLOW_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SHEETFLOW_FUZZ)
+  add_subdirectory(fuzz)
 endif()

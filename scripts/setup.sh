@@ -7,8 +7,10 @@ packages=(
   libtomlplusplus-dev libcli11-dev
   libgtest-dev googletest libbenchmark-dev
   libhdf5-dev zlib1g-dev
+  libopenmpi-dev openmpi-bin   # sheetflow sweep under mpirun or srun (MPI ranks)
   python3 python3-matplotlib python3-numpy python3-h5py
   paraview xvfb xauth   # the test that opens snapshots in ParaView (pvbatch, headless under xvfb-run)
+  clang libclang-rt-14-dev libomp-dev llvm   # scripts/fuzz.sh: libFuzzer, OpenMP for clang, llvm-symbolizer
 )
 
 missing=()

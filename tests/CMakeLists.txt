@@ -18,3 +18,12 @@ foreach(dir ${TEST_DIRS})
     endif()
   endif()
 endforeach()
+
+# The README's Slurm recipe on a one-node Slurm started on localhost (scripts/slurm_check.sh): skipped without
+# slurm-wlm or root; not in the sanitizer build (OpenMPI's own allocations would count as leaks there, and the
+# check runs the batch script as a user would, without the test's suppressions).
+if(NOT SHEETFLOW_SANITIZE)
+  add_test(NAME SweepSlurm.SbatchRunsATinySweepOnTwoRanks
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm_check.sh --if-installed ${PROJECT_BINARY_DIR})
+  set_tests_properties(SweepSlurm.SbatchRunsATinySweepOnTwoRanks PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

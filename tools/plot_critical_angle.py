@@ -7,8 +7,10 @@ and the paper's two values for reference. Repeats in which the bed never failed 
 (as in summary.json) and counted in the legend.
 
 Reads critical_angle.csv (one row per repeat) or, for a sweep that has not finished, the rows of the repeats
-done so far (repeats/*.csv). Usage: python3 tools/plot_critical_angle.py RUN_DIR
+done so far (repeats/*.csv); in the folder of a `sheetflow sweep` of critical-angle cases, the rows of its
+finished cases in sweep.csv. Usage: python3 tools/plot_critical_angle.py RUN_DIR
 """
+import csv
 import glob
 import os
 import sys
@@ -25,11 +27,28 @@ PAPER = [(1.0, 26.0), (0.8807, 32.9)]
 MARKERS = ["s", "^", "D", "v", "P"]
 
 
+# The columns of critical_angle.csv this figure reads.
+COLUMNS = ["r2_over_r1", "gamma2_rad", "gamma2_over_pi", "critical_angle_deg", "repose_angle_deg", "failed", "corey"]
+
+
+def sweep_rows(path):
+    """The rows of a sweep's finished critical-angle cases (sweep.csv), and whether every case is done."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    done = [r for r in rows if r["status"] == "done"]
+    if not done:
+        return np.zeros(0), False
+    columns = [np.array([float(r[c]) for r in done]) for c in COLUMNS]
+    return np.rec.fromarrays(columns, names=COLUMNS), len(done) == len(rows)
+
+
 def repeat_rows(run):
     """All repeats as a record array, and whether the sweep has finished (critical_angle.csv written)."""
     path = os.path.join(run, "critical_angle.csv")
     if os.path.isfile(path):
         return read_csv(path), True
+    if os.path.isfile(os.path.join(run, "sweep.csv")):
+        return sweep_rows(os.path.join(run, "sweep.csv"))
     parts = [read_csv(p) for p in sorted(glob.glob(os.path.join(run, "repeats", "*.csv")))
              if not p.endswith(".holds.csv")]
     parts = [p for p in parts if p.size]
@@ -49,7 +68,8 @@ def main():
     run = sys.argv[1]
     rows, finished = repeat_rows(run)
     if rows.size == 0:
-        sys.exit(f"plot_critical_angle.py: {run} holds no critical_angle.csv and no finished repeat in repeats/")
+        sys.exit(f"plot_critical_angle.py: {run} holds no critical_angle.csv and no finished repeat in repeats/ "
+                 "or sweep.csv")
     shapes = sorted({(float(r["r2_over_r1"]), float(r["gamma2_rad"])) for r in rows})
     fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.55, 4.0))
     series, spheres, unfailed = {}, None, 0
@@ -114,7 +134,8 @@ def main():
     title = f"{run_title(run)}\n{measured} of a tilted bed against grain shape ({what})"
     if not finished:
         title += f"\nUnfinished sweep: {rows.size} repeat{'s' if rows.size != 1 else ''} done so far"
-        note(f"{run}: no critical_angle.csv yet; drawing the {rows.size} finished repeats in repeats/")
+        where = "sweep.csv" if os.path.isfile(os.path.join(run, "sweep.csv")) else "repeats/"
+        note(f"{run}: no critical_angle.csv yet; drawing the {rows.size} finished repeats in {where}")
     out = save_figure(fig, os.path.join(run, "figure3.png"), title=title)
     print("plot:", out)
 

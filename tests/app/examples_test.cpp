@@ -13,6 +13,7 @@
 
 #include "sheetflow_binary.hpp"
 #include "sheetflow/io/case_reader.hpp"
+#include "sheetflow/io/sweep_cases.hpp"
 
 namespace sheetflow {
 namespace {
@@ -27,9 +28,19 @@ const fs::path examples_dir = fs::path(SHEETFLOW_SOURCE_DIR) / "examples";
 std::vector<fs::path> example_cases() {
   std::vector<fs::path> cases;
   for (const auto& e : fs::recursive_directory_iterator(examples_dir))
-    if (e.is_regular_file() && e.path().extension() == ".toml") cases.push_back(e.path());
+    if (e.is_regular_file() && e.path().extension() == ".toml" && !e.path().string().ends_with(".sweep.toml"))
+      cases.push_back(e.path());
   std::sort(cases.begin(), cases.end());
   return cases;
+}
+
+// The sweep files (README "Sweeps"): not case files, but a base case and the keys to vary.
+std::vector<fs::path> example_sweeps() {
+  std::vector<fs::path> sweeps;
+  for (const auto& e : fs::recursive_directory_iterator(examples_dir))
+    if (e.is_regular_file() && e.path().string().ends_with(".sweep.toml")) sweeps.push_back(e.path());
+  std::sort(sweeps.begin(), sweeps.end());
+  return sweeps;
 }
 
 int run_in(const fs::path& dir, const std::string& args, std::string* err = nullptr) {
@@ -87,7 +98,9 @@ TEST(Examples, EveryExampleCaseParsesOrOnlyLacksItsInitialState) {
 }
 
 TEST(Examples, EveryKeyOfEveryExampleHasAComment) {
-  for (const fs::path& p : example_cases()) {
+  std::vector<fs::path> files = example_cases();
+  for (const fs::path& p : example_sweeps()) files.push_back(p);
+  for (const fs::path& p : files) {
     std::istringstream in(read_text(p));
     std::string line, previous;
     for (int n = 1; std::getline(in, line); ++n) {
@@ -131,6 +144,38 @@ TEST(Examples, EveryExampleRunsBriefly) {
     write_text(copy, with_duration(text, "0.001"));
     std::string err;
     EXPECT_EQ(run_in(tmp.path(), "run -q '" + copy.filename().string() + "'", &err), 0) << p << ": " << err;
+  }
+}
+
+TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
+  ASSERT_EQ(example_sweeps().size(), 3u);
+  // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
+  const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
+  ASSERT_EQ(f3.cases.size(), 90u);
+  EXPECT_EQ(f3.cases.front().name, "gamma0pi_seed1");
+  EXPECT_EQ(f3.cases.back().name, "gamma1pi_seed10");
+  const CaseSpec whole = read_case_file((examples_dir / "critical_angle" / "figure3.toml").string());
+  for (std::size_t i = 0; i < f3.cases.size(); ++i) {
+    const CaseSpec c = read_case_text(f3.cases[i].case_toml, f3.cases[i].name);
+    ASSERT_TRUE(c.critical_angle.has_value());
+    EXPECT_EQ(c.critical_angle->repeats, 1u);
+    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u);
+    EXPECT_EQ(c.critical_angle->gamma2_rad[0], whole.critical_angle->gamma2_rad[i / 10]) << f3.cases[i].name;
+    EXPECT_EQ(c.seed, whole.seed + i % 10) << f3.cases[i].name;
+  }
+  // Figure 4: the 12 King cases of examples/king1991/, but for their titles and folders.
+  const SweepPlan f4 = expand_sweep(read_sweep_file((examples_dir / "figure4.sweep.toml").string()));
+  ASSERT_EQ(f4.cases.size(), 12u);
+  const std::vector<std::string> slopes{"m0.096", "m0.05", "0", "0.05", "0.10", "0.16"};
+  for (std::size_t i = 0; i < f4.cases.size(); ++i) {
+    CaseSpec king = read_case_file(
+        (examples_dir / "king1991" / ((i < 6 ? "spheres" : "composites") + std::string("_slope") + slopes[i % 6] + ".toml"))
+            .string());
+    CaseSpec c = read_case_text(f4.cases[i].case_toml, f4.cases[i].name);
+    EXPECT_EQ(c.title, "King (1991) sheet flow [" + f4.cases[i].name + "]");
+    c.title = king.title;
+    c.output.directory = king.output.directory;
+    EXPECT_EQ(write_case_toml(c), write_case_toml(king)) << f4.cases[i].name;
   }
 }
 

@@ -15,6 +15,7 @@ void add_sheet_flow_command(CLI::App& cli);
 void add_report_command(CLI::App& cli);
 void add_plot_command(CLI::App& cli);
 void add_resume_command(CLI::App& cli);
+void add_sweep_command(CLI::App& cli);
 
 // The run commands themselves, for `resume`: each returns the process exit code.
 int run_case(const RunOptions& options);

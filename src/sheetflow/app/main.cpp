@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   sheetflow::app::add_report_command(cli);
   sheetflow::app::add_plot_command(cli);
   sheetflow::app::add_resume_command(cli);
+  sheetflow::app::add_sweep_command(cli);
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

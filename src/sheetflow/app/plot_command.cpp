@@ -2,6 +2,7 @@
 // (docs/PLOTS.md). The folder's documented files, finished or still growing as NAME.partial, say which.
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -39,6 +40,13 @@ bool holds_repeat_rows(const fs::path& dir) {
   return false;
 }
 
+// A sweep folder of critical-angle cases (`sheetflow sweep`): its sweep.csv holds every repeat's row.
+bool holds_critical_angle_sweep(const fs::path& dir) {
+  std::ifstream in(dir / "sweep.csv");
+  std::string header;
+  return std::getline(in, header) && header.find(",critical_angle_deg,") != std::string::npos;
+}
+
 // One kind of result: the script that draws it, the figures it draws (file names without .png) and the
 // python modules it needs besides matplotlib and numpy.
 struct Plotter {
@@ -57,7 +65,9 @@ const std::vector<Plotter>& plotters() {
       {"plot_critical_angle.py",
        {"figure3"},
        {},
-       [](const fs::path& d) { return fs::is_regular_file(d / "critical_angle.csv") || holds_repeat_rows(d); }},
+       [](const fs::path& d) {
+         return fs::is_regular_file(d / "critical_angle.csv") || holds_repeat_rows(d) || holds_critical_angle_sweep(d);
+       }},
       {"plot_run.py",
        {"timeseries", "bed", "fluid"},
        {},
@@ -102,8 +112,9 @@ void plot(const Args& a) {
       throw std::runtime_error(a.run_dir + " holds none of the files " + only + ".png is drawn from (docs/PLOTS.md)");
     throw std::runtime_error(a.run_dir +
                              " holds no result files to plot: none of flux.csv, cycles.csv, profiles.csv "
-                             "(sheet-flow), critical_angle.csv or repeats/ (critical-angle), timeseries.csv, "
-                             "fluid_series.csv, fluid_profiles.csv (run), snapshots.h5, nor their .partial");
+                             "(sheet-flow), critical_angle.csv or repeats/ (critical-angle), sweep.csv "
+                             "(critical-angle sweep), timeseries.csv, fluid_series.csv, fluid_profiles.csv (run), "
+                             "snapshots.h5, nor their .partial");
   }
   if (a.frame_given) {
     bool snapshots = false;
@@ -154,7 +165,9 @@ void add_plot_command(CLI::App& cli) {
       "plot",
       "Draw the standard figures of a run folder (sheet-flow, critical-angle, run, snapshots.h5), finished or "
       "unfinished (.partial files); prints each figure's path");
-  sub->add_option("run_dir", args->run_dir, "Run folder written by sheetflow run, sheet-flow or critical-angle")
+  sub->add_option("run_dir", args->run_dir,
+                  "Run folder written by sheetflow run, sheet-flow or critical-angle, or a sweep folder of "
+                  "critical-angle cases")
       ->required();
   sub->add_option("--only", args->only,
                   "Draw one figure: timeseries, bed, fluid, flux, profiles, figure3 or snapshot (docs/PLOTS.md)");

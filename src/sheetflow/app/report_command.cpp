@@ -1,11 +1,13 @@
-// `sheetflow report RUN...`: the paper's figures 4 and 5 (and their tables) from finished sheet-flow runs.
+// `sheetflow report RUN...`: the paper's figures 4 and 5 (and their tables) from finished sheet-flow runs,
+// or from the finished cases of a sheet-flow sweep (`sheetflow report SWEEP_DIR`).
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
+#include "sheetflow/io/sweep_table.hpp"
 
 namespace sheetflow::app {
 
@@ -16,20 +18,45 @@ struct Args {
   std::string output = "runs/king1991/report";
 };
 
+// The run folders: each sweep folder (it holds sweep.resolved.toml) stands for its finished cases.
+std::vector<std::string> run_folders(const std::vector<std::string>& given) {
+  std::vector<std::string> runs;
+  for (const auto& g : given) {
+    if (!std::filesystem::is_regular_file(std::filesystem::path(g) / "sweep.resolved.toml")) {
+      runs.push_back(g);
+      continue;
+    }
+    const SweepPlan plan = read_sweep_plan(g);
+    if (plan.settings.command != "sheet-flow")
+      throw std::runtime_error(g + " is a sweep of `" + plan.settings.command +
+                               "` cases; report draws sheet-flow runs");
+    const auto done = finished_case_folders(g, plan);
+    if (done.empty()) throw std::runtime_error(g + ": no case of the sweep has finished yet");
+    for (const auto& d : done) runs.push_back(d.string());
+  }
+  return runs;
+}
+
 }  // namespace
 
 void add_report_command(CLI::App& cli) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = cli.add_subcommand(
       "report", "Figures 4 and 5 (transport against bed slope; phase-averaged transport) from sheet-flow run folders");
-  sub->add_option("runs", args->runs, "Run folders of sheetflow sheet-flow (each with summary.json and flux.csv)")
+  sub->add_option("runs", args->runs,
+                  "Run folders of sheetflow sheet-flow (each with summary.json and flux.csv), or sweep folders of "
+                  "sheet-flow cases")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("-o,--output", args->output, "Folder for figure4.png, figure4.csv, figure5.png, figure5.csv");
-  sub->callback([args]() {
+  CLI::Option* output = sub->add_option("-o,--output", args->output,
+                                        "Folder for figure4.png, figure4.csv, figure5.png, figure5.csv (default for "
+                                        "one sweep folder: that folder)");
+  sub->callback([args, output]() {
+    const std::vector<std::string> runs = run_folders(args->runs);
+    if (output->count() == 0 && args->runs.size() == 1 && runs != args->runs) args->output = args->runs.front();
     std::filesystem::create_directories(args->output);
     std::vector<std::string> a{"-o", args->output};
-    a.insert(a.end(), args->runs.begin(), args->runs.end());
+    a.insert(a.end(), runs.begin(), runs.end());
     if (!run_plot_script("king_report.py", a)) throw CLI::RuntimeError(1);
     std::cout << "results: " << args->output << "/ (figure4.png, figure4.csv, figure5.png, figure5.csv)\n";
   });

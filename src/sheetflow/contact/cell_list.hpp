@@ -10,8 +10,12 @@ namespace sheetflow {
 
 class CellList {
  public:
-  // Cells are at least min_cell_size (m) on a side. Throws std::invalid_argument if a periodic length
-  // holds fewer than 3 cells (the minimum image would then be ambiguous).
+  // At most this many cells (8 MB of cell starts), whatever the box and the balls.
+  static constexpr std::int64_t kMaxCells = std::int64_t{1} << 21;
+
+  // Cells are at least min_cell_size (m) on a side, at most 512 along a side and kMaxCells in all. Throws
+  // std::invalid_argument if a periodic length holds fewer than 3 cells (the minimum image would then be
+  // ambiguous).
   void configure(const Box& box, double min_cell_size);
   void bin(const Box& box, const std::vector<Vec3>& positions);
 

@@ -3,7 +3,9 @@
 
 #include <zlib.h>
 
+#include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -54,6 +56,29 @@ struct CheckpointAccess {
     } else if (has_fluid) {
       throw std::runtime_error("the checkpoint has a fluid but the case does not");
     }
+  }
+  // Why the restored state cannot be run, if it cannot: the CRC catches damage, these a checkpoint of
+  // another case with the same counts, or a file made to pass the CRC, which the step would otherwise follow
+  // out of bounds or into NaN (found by fuzzing: fuzz/checkpoint_fuzzer.cpp).
+  template <class S>
+  static std::optional<std::string> refusal(const S& sim, const Box& case_box) {
+    const auto& w = sim.world_;
+    const auto& b = w.bodies;
+    const auto& l = sim.list_;
+    if (!(w.box.lo == case_box.lo && w.box.hi == case_box.hi)) return "was written for another box (another case?)";
+    const std::size_t bodies = b.size(), balls = w.balls.size();
+    const std::string indices = "holds indices outside its own bodies and balls (not written by this program?)";
+    for (std::size_t i = 0; i < bodies; ++i)
+      if (b.shape[i] >= w.shapes.size() || std::uint64_t{b.first_ball[i]} + b.ball_count[i] > balls) return indices;
+    for (const std::uint32_t owner : w.balls.body)
+      if (owner >= bodies) return indices;
+    if (l.b_.size() != l.a_.size() || l.spring_.size() != l.a_.size()) return indices;
+    for (std::size_t p = 0; p < l.a_.size(); ++p)
+      if (l.a_[p] >= l.b_[p] || l.b_[p] >= balls) return indices;
+    for (std::size_t i = 0; i < bodies; ++i)
+      if (!is_finite(b.position[i]) || !is_finite(b.velocity[i]) || !is_finite(b.angular_momentum[i]))
+        return "holds a non-finite state of body " + std::to_string(i);
+    return std::nullopt;
   }
 };
 
@@ -141,9 +166,16 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
                              "remove it to start the run again, or run with --overwrite");
   BinaryIn in(all.substr(at), path);
   Reader r{in, path};
+  const Box case_box = sim.world().box;
   CheckpointAccess::simulation(r, sim);
+  if (const auto why = CheckpointAccess::refusal(sim, case_box))
+    throw std::runtime_error(path + ": " + *why + "; remove it or run with --overwrite");
   // The pair list comes back as saved (same program, same skin): rebuilds then fall on the same steps.
   const double forcing_start = in.get<double>();
+  // FreeStream refuses a NaN start with std::invalid_argument; a reader refuses with std::runtime_error
+  // (found by fuzzing).
+  if (!std::isfinite(forcing_start))
+    throw std::runtime_error(path + ": holds a non-finite forcing start time; remove it or run with --overwrite");
   if (FluidCoupling* fluid = sim.fluid()) fluid->start_forcing_at(forcing_start);
   std::string protocol;
   in.get(protocol);
