@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package sheetflow needs to build, test and plot (run as root on Debian 12).
+#   scripts/setup.sh          what building, running and plotting need
+#   scripts/setup.sh --test   also what only the test suite needs (scripts/test.sh): a one-node Slurm for the
+#                             check of the README's cluster recipe (scripts/slurm_check.sh, test SweepSlurm.*)
 set -euo pipefail
 
 packages=(
@@ -12,6 +15,9 @@ packages=(
   paraview xvfb xauth   # the test that opens snapshots in ParaView (pvbatch, headless under xvfb-run)
   clang libclang-rt-14-dev libomp-dev llvm   # scripts/fuzz.sh: libFuzzer, OpenMP for clang, llvm-symbolizer
 )
+if [ "${1:-}" = --test ]; then
+  packages+=(slurm-wlm munge)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-scripts/setup.sh
+scripts/setup.sh --test
 jobs="$(nproc)"
 
 cmake -S . -B build-ci -DCMAKE_BUILD_TYPE=Release -DSHEETFLOW_WERROR=ON >/dev/null

@@ -395,6 +395,14 @@ TEST(CaseReader, UnknownKeyInInitialStateIsRefusedWithDidYouMean) {
   EXPECT_NE(message.find("did you mean `initial_state.file`?"), std::string::npos) << message;
 }
 
+// Found by fuzzing: a name longer than the file system allows made the file test itself throw.
+TEST(CaseReader, AnInitialStateNameTooLongForTheFileSystemIsAMissingStateFile) {
+  const std::string name(300, 'x');
+  const std::string message = case_error("[initial_state]\nfile = \"" + name + ".csv\"\n");
+  EXPECT_NE(message.find("`initial_state.file`"), std::string::npos) << message;
+  EXPECT_NE(message.find("no state file"), std::string::npos) << message;
+}
+
 TEST(CaseReader, WrongTypesAreRefusedNamingKeyLineAndExpectedType) {
   const std::vector<BadCase> cases = {
       {"string for a number",

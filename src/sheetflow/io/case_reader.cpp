@@ -378,7 +378,8 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
                   c.fixed_row.ball_diameter_m == 0.0,
               "initial_state",
               "an initial state supplies every body: remove [[grains]], [[fixed_balls]], [fixed_layer] and [fixed_row]");
-    s->require(std::filesystem::is_regular_file(c.initial_state_file), "file",
+    std::error_code unreadable;  // a name the file system refuses (too long, bad bytes) is "no such file" too
+    s->require(std::filesystem::is_regular_file(c.initial_state_file, unreadable), "file",
                "no state file " + c.initial_state_file +
                    " (a relative path is relative to the case file's folder); run the case that writes it first");
   }

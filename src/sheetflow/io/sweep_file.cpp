@@ -148,7 +148,8 @@ SweepAxis read_axis(const toml::table& t, const std::string& file, const std::st
         if (!e.is_string())
           refuse(file, *node, full, "expected a list of case files (strings), relative to the sweep file");
         const std::string path = absolute_beside(e.as_string()->get(), file);
-        if (!fs::is_regular_file(path)) refuse(file, *node, full, "no case file " + path);
+        std::error_code unreadable;
+        if (!fs::is_regular_file(path, unreadable)) refuse(file, *node, full, "no case file " + path);
         // Kept as written (the case-name part and the column show it); read relative to the sweep file.
       }
     }
@@ -189,7 +190,8 @@ SweepSpec read_sweep_file(const std::string& path) {
   run.command = *command;
   if (const auto base = t.string("base")) {
     s.base = absolute_beside(*base, path);
-    t.require(fs::is_regular_file(s.base), "base",
+    std::error_code unreadable;
+    t.require(fs::is_regular_file(s.base, unreadable), "base",
               "no case file " + s.base + " (a relative path is relative to the sweep file)");
   }
   if (const auto w = t.integer("workers")) {
