@@ -163,6 +163,9 @@ TEST(ErrorCatalogue, MaterialValuesOutOfRangeAreRefusedWithTheirRange) {
   const std::string restitution =
       ": `material.restitution`: must be in (0.135, 1]: at or below exp(-2) = 0.135 the normal contact is overdamped "
       "and has no contact duration to derive the time step from";
+  const std::string rolling =
+      ": `material.rolling_friction`: must be in [0, 1] (the rolling moment's cap over R* F_n; 0, the default, is no "
+      "rolling resistance)";
   expect_rows({
       {grains_then("[material]\ndensity_kg_per_m3 = 0\n"),
        "case.toml:5: `material.density_kg_per_m3`: must be positive (kg/m^3; quartz is 2650)"},
@@ -177,6 +180,8 @@ TEST(ErrorCatalogue, MaterialValuesOutOfRangeAreRefusedWithTheirRange) {
       {grains_then("[material]\nfriction = 11\n"), "case.toml:5: `material.friction`: must be in [0, 10]"},
       {grains_then("[material]\ntangential_damping_ratio = -0.5\n"),
        "case.toml:5: `material.tangential_damping_ratio`: must be >= 0"},
+      {grains_then("[material]\nrolling_friction = 1.5\n"), "case.toml:5" + rolling},
+      {grains_then("[material]\nrolling_friction = -0.01\n"), "case.toml:5" + rolling},
   });
 }
 

@@ -27,10 +27,15 @@ struct ContactStats {
   Vec3 force_from_fixed{};           // N: total force of fixed balls and walls on mobile bodies (momentum in)
 };
 
-// Tangential-spring history of every (ball, wall) pair, wall-major.
+// Tangential-spring (and, with rolling resistance, rolling-moment) history of every (ball, wall) pair,
+// wall-major.
 struct WallHistory {
   std::vector<Vec3> spring;
-  void resize(std::size_t walls, std::size_t balls) { spring.assign(walls * balls, Vec3{}); }
+  std::vector<Vec3> rolling;  // empty without rolling resistance
+  void resize(std::size_t walls, std::size_t balls, bool with_rolling = false) {
+    spring.assign(walls * balls, Vec3{});
+    rolling.assign(with_rolling ? walls * balls : 0, Vec3{});
+  }
 };
 
 namespace detail {
@@ -74,8 +79,9 @@ inline void merge(ContactStats& into, const ContactStats& s) {
 }
 
 // The contacts of pairs [pair_begin, pair_end) and of balls [ball_begin, ball_end) with every wall, their
-// forces and torques added into force[] and torque[] (indexed by body).
-template <class Law>
+// forces and torques added into force[] and torque[] (indexed by body). Rolling: the law's rolling moment
+// too (a template parameter, so that the default, without it, pays nothing per contact).
+template <bool Rolling, class Law>
 ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
                                  const ContactOptions& opt, double dt, std::size_t pair_begin, std::size_t pair_end,
                                  std::uint32_t ball_begin, std::uint32_t ball_end, Vec3* force, Vec3* torque) {
@@ -85,6 +91,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
   const auto& first = list.first();
   const auto& second = list.second();
   auto& springs = list.springs();
+  auto& rolling = list.rolling_moments();
   const PeriodicImage image = w.box.image();
 
   for (std::size_t p = pair_begin; p < pair_end; ++p) {
@@ -94,6 +101,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
     const double dist2 = norm2(d), reach = ri + rj;
     if (dist2 >= reach * reach) {
       springs[p] = Vec3{};
+      if constexpr (Rolling) rolling[p] = Vec3{};
       continue;
     }
     const double dist = std::sqrt(dist2);
@@ -106,6 +114,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
     if (opt.hidden_cap_filter &&
         !(on_visible_cap(w, i, bi, arm_i) && on_visible_cap(w, j, bj, arm_j))) {
       springs[p] = Vec3{};
+      if constexpr (Rolling) rolling[p] = Vec3{};
       ++stats.hidden_dropped;
       continue;
     }
@@ -117,6 +126,12 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
     torque[bi] += cross(arm_i, f);
     force[bj] -= f;
     torque[bj] -= cross(arm_j, f);
+    if constexpr (Rolling) {
+      const Vec3 m = law.rolling_moment(rolling[p], n, bodies.angular_velocity[bi] - bodies.angular_velocity[bj],
+                                        ri * rj / reach, -dot(f, n), dt);
+      torque[bi] += m;
+      torque[bj] -= m;
+    }
     if (bodies.inv_mass[bi] == 0.0) stats.force_from_fixed -= f;
     else if (bodies.inv_mass[bj] == 0.0) stats.force_from_fixed += f;
     ++stats.contacts;
@@ -128,6 +143,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
   for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
     const Wall& wall = w.walls[wi];
     Vec3* wall_springs = wall_history.spring.data() + wi * nb;
+    Vec3* wall_rolling = Rolling ? wall_history.rolling.data() + wi * nb : nullptr;
     for (std::uint32_t i = ball_begin; i < ball_end; ++i) {
       const std::uint32_t bi = balls.body[i];
       if (bodies.inv_mass[bi] == 0.0) continue;
@@ -135,6 +151,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
       const double gap = dot(balls.position[i] - wall.point, wall.normal);
       if (gap >= ri) {
         wall_springs[i] = Vec3{};
+        if constexpr (Rolling) wall_rolling[i] = Vec3{};
         continue;
       }
       const double overlap = ri - gap;
@@ -142,6 +159,7 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
       const Vec3 arm = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
       if (opt.hidden_cap_filter && !on_visible_cap(w, i, bi, arm)) {
         wall_springs[i] = Vec3{};
+        if constexpr (Rolling) wall_rolling[i] = Vec3{};
         ++stats.hidden_dropped;
         continue;
       }
@@ -149,6 +167,8 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
       const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt);
       force[bi] += f;
       torque[bi] += cross(arm, f);
+      if constexpr (Rolling)
+        torque[bi] += law.rolling_moment(wall_rolling[i], n, bodies.angular_velocity[bi], ri, -dot(f, n), dt);
       stats.force_from_fixed += f;
       ++stats.contacts;
       ++stats.wall_contacts;
@@ -164,8 +184,9 @@ ContactStats accumulate_contacts(World& w, NeighbourList& list, WallHistory& wal
 // Adds contact forces and torques (about each body's CM) into bodies.force / bodies.torque. With threads > 1
 // the pairs and balls are cut into one contiguous part per thread, each accumulated apart and summed per
 // body in thread order: the result depends on the thread count (round-off) but is repeatable for a given one.
-// One thread adds into the bodies' arrays directly, in list order.
-template <class Law>
+// One thread adds into the bodies' arrays directly, in list order. Rolling: add the law's rolling moments
+// (the list and wall history must keep rolling history: NeighbourList::keep_rolling_moments).
+template <bool Rolling = false, class Law>
 ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
                                 const ContactOptions& opt, double dt, ContactScratch* scratch = nullptr,
                                 int threads = 1) {
@@ -173,7 +194,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
   const std::size_t pairs = list.size();
   const auto nb = static_cast<std::uint32_t>(w.balls.size());
   if (threads <= 1 || scratch == nullptr)
-    return detail::accumulate_contacts(w, list, wall_history, law, opt, dt, 0, pairs, 0, nb, bodies.force.data(),
+    return detail::accumulate_contacts<Rolling>(w, list, wall_history, law, opt, dt, 0, pairs, 0, nb, bodies.force.data(),
                                        bodies.torque.data());
   const std::size_t n = bodies.size();
   const auto t_count = static_cast<std::size_t>(threads);
@@ -189,7 +210,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     auto& tq = scratch->torque[t];
     f.assign(n, Vec3{});
     tq.assign(n, Vec3{});
-    part[t] = detail::accumulate_contacts(w, list, wall_history, law, opt, dt, me.begin(pairs), me.end(pairs),
+    part[t] = detail::accumulate_contacts<Rolling>(w, list, wall_history, law, opt, dt, me.begin(pairs), me.end(pairs),
                                           static_cast<std::uint32_t>(me.begin(nb)),
                                           static_cast<std::uint32_t>(me.end(nb)), f.data(), tq.data());
 #pragma omp barrier

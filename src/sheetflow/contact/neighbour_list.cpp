@@ -13,6 +13,7 @@ void NeighbourList::configure(const World& w, double skin, double max_radius) {
   a_.clear();
   b_.clear();
   spring_.clear();
+  rolling_.clear();
   position_at_build_.clear();
 }
 
@@ -78,14 +79,19 @@ void NeighbourList::rebuild(const World& w) {
 
   // Merge: both lists are sorted by (a, b); pairs present in both keep their spring.
   new_spring_.assign(new_a_.size(), Vec3{});
+  new_rolling_.assign(keep_rolling_ ? new_a_.size() : 0, Vec3{});
   std::size_t o = 0;
   for (std::size_t k = 0; k < new_a_.size() && o < a_.size(); ++k) {
     while (o < a_.size() && (a_[o] < new_a_[k] || (a_[o] == new_a_[k] && b_[o] < new_b_[k]))) ++o;
-    if (o < a_.size() && a_[o] == new_a_[k] && b_[o] == new_b_[k]) new_spring_[k] = spring_[o];
+    if (o < a_.size() && a_[o] == new_a_[k] && b_[o] == new_b_[k]) {
+      new_spring_[k] = spring_[o];
+      if (keep_rolling_) new_rolling_[k] = rolling_[o];
+    }
   }
   a_.swap(new_a_);
   b_.swap(new_b_);
   spring_.swap(new_spring_);
+  rolling_.swap(new_rolling_);
   position_at_build_ = pos;
   ++rebuilds_;
 }

@@ -25,6 +25,14 @@ class NeighbourList {
   const std::vector<std::uint32_t>& second() const { return b_; }
   std::vector<Vec3>& springs() { return spring_; }
   const std::vector<Vec3>& springs() const { return spring_; }
+  // Rolling-moment history per pair (N m), kept (and carried across rebuilds) only after
+  // keep_rolling_moments(); empty otherwise.
+  void keep_rolling_moments() {
+    keep_rolling_ = true;
+    rolling_.assign(a_.size(), Vec3{});
+  }
+  std::vector<Vec3>& rolling_moments() { return rolling_; }
+  const std::vector<Vec3>& rolling_moments() const { return rolling_; }
   std::uint64_t rebuild_count() const { return rebuilds_; }
   double skin() const { return skin_; }
 
@@ -36,10 +44,12 @@ class NeighbourList {
   double skin_ = 0.0;
   std::vector<std::uint32_t> a_, b_;
   std::vector<Vec3> spring_;
+  bool keep_rolling_ = false;
+  std::vector<Vec3> rolling_;
   std::vector<Vec3> position_at_build_;
   // Scratch, kept to avoid allocation on rebuild.
   std::vector<std::uint32_t> new_a_, new_b_, candidates_;
-  std::vector<Vec3> new_spring_;
+  std::vector<Vec3> new_spring_, new_rolling_;
   std::uint64_t rebuilds_ = 0;
 };
 

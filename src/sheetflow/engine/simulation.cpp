@@ -17,8 +17,10 @@ Simulation::Simulation(World world, ContactLaw law, const EngineOptions& options
   double max_radius = 0.0;
   for (const double r : world_.balls.radius) max_radius = std::max(max_radius, r);
   if (max_radius <= 0.0 && !fluid_) throw std::invalid_argument("the world has no balls");
+  rolling_ = std::visit([](const auto& l) { return l.rolling_friction() > 0.0; }, law_);
   if (max_radius > 0.0) list_.configure(world_, options_.skin, max_radius);
-  wall_history_.resize(world_.walls.size(), world_.balls.size());
+  if (rolling_) list_.keep_rolling_moments();
+  wall_history_.resize(world_.walls.size(), world_.balls.size(), rolling_);
   if (fluid_) fluid_->attach(world_);
   update_derived_state(world_);
   if (has_balls()) list_.rebuild(world_);
@@ -30,6 +32,9 @@ void Simulation::compute_forces(double step_dt, double t) {
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
+        if (rolling_)
+          return add_contact_forces<true>(world_, list_, wall_history_, law, options_.contact, step_dt,
+                                          &contact_scratch_, options_.threads);
         return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt, &contact_scratch_,
                                   options_.threads);
       },

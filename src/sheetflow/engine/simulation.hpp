@@ -65,6 +65,7 @@ class Simulation {
 
   World world_;
   ContactLaw law_;
+  bool rolling_ = false;  // the law resists rolling: the contact loop adds rolling moments
   EngineOptions options_;
   NeighbourList list_;
   WallHistory wall_history_;

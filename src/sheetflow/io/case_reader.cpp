@@ -55,6 +55,7 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
   c.restitution = t.number("restitution", c.restitution);
   c.friction = t.number("friction", c.friction);
   c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
+  c.rolling_friction = t.number("rolling_friction", c.rolling_friction);
   t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
   t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
   t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m", "must be positive (N/m; default 2/7 of normal)");
@@ -64,6 +65,8 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
             "duration to derive the time step from");
   t.require(c.friction >= 0.0 && c.friction <= 10.0, "friction", "must be in [0, 10]");
   t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
+  t.require(c.rolling_friction >= 0.0 && c.rolling_friction <= 1.0, "rolling_friction",
+            "must be in [0, 1] (the rolling moment's cap over R* F_n; 0, the default, is no rolling resistance)");
   t.finish();
 }
 
@@ -457,7 +460,8 @@ std::string write_case_toml(const CaseSpec& c) {
                                       {"tangential_stiffness_N_per_m", k.tangential_stiffness},
                                       {"restitution", k.restitution},
                                       {"friction", k.friction},
-                                      {"tangential_damping_ratio", k.tangential_damping_ratio}});
+                                      {"tangential_damping_ratio", k.tangential_damping_ratio},
+                                      {"rolling_friction", k.rolling_friction}});
   root.insert("contact", toml::table{{"law", "linear_spring_dashpot"}, {"hidden_cap_filter", c.contact.hidden_cap_filter}});
   toml::array walls;
   for (const auto& w : c.walls) walls.push_back(toml::table{{"point_m", to_array(w.point_m)}, {"normal", to_array(w.normal)}});

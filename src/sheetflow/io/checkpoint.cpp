@@ -47,6 +47,8 @@ struct CheckpointAccess {
     io.any(sim.list_.a_), io.any(sim.list_.b_), io.any(sim.list_.spring_), io.any(sim.list_.position_at_build_);
     io(sim.list_.rebuilds_);
     io(sim.wall_history_.spring);
+    // Rolling history only where the case has rolling resistance (the case fixes the layout).
+    if (sim.rolling_) io.any(sim.list_.rolling_), io(sim.wall_history_.rolling);
     std::uint8_t has_fluid = sim.fluid_.has_value();
     io(has_fluid);
     if (has_fluid && sim.fluid_) {
@@ -73,6 +75,7 @@ struct CheckpointAccess {
     for (const std::uint32_t owner : w.balls.body)
       if (owner >= bodies) return indices;
     if (l.b_.size() != l.a_.size() || l.spring_.size() != l.a_.size()) return indices;
+    if (sim.rolling_ && l.rolling_.size() != l.a_.size()) return indices;
     for (std::size_t p = 0; p < l.a_.size(); ++p)
       if (l.a_[p] >= l.b_[p] || l.b_[p] >= balls) return indices;
     for (std::size_t i = 0; i < bodies; ++i)
