@@ -132,10 +132,11 @@ TEST(Sweep, AFailingCaseIsRecordedWithItsErrorAndTheOthersFinish) {
   EXPECT_NE(read_text(tmp.path() / "out" / "cases" / "kn8000" / "status.toml").find("attempts = 1"), std::string::npos);
 }
 
-TEST(Sweep, ASweepKilledMidwayAndRerunCompletesEveryCaseExactlyOnce) {
+// A sweep of four cases killed by `kill` (a shell command; $(cat sweep.pid) is the sweep's pid) once the first
+// case is done, then rerun at once with the same command: every case completes exactly once.
+void kill_midway_and_rerun(const std::string& kill, bool cases_die_with_it) {
   TempFolder tmp;
   write_friction_sweep(tmp.path(), "0.03", "repeats = 2\ncheckpoint_steps = 1000\nworkers = 2\n");
-  // The whole process group (the sweep and its cases) killed with SIGKILL once the first case is done.
   const std::string start = "{ setsid '" + std::string(SHEETFLOW_BINARY) +
                             "' sweep s.sweep.toml -o out -q >run1.log 2>&1 & echo $! >sweep.pid; }";
   ASSERT_EQ(shell_in(tmp.path(), start).exit_code, 0);
@@ -154,7 +155,7 @@ TEST(Sweep, ASweepKilledMidwayAndRerunCompletesEveryCaseExactlyOnce) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     for (const auto& n : names) done += state_of(cases / n) == "done";
   }
-  ASSERT_EQ(shell_in(tmp.path(), kill_group).exit_code, 0);
+  ASSERT_EQ(shell_in(tmp.path(), kill).exit_code, 0);
   ASSERT_GE(done, 1u) << read_text(tmp.path() / "run1.log");
   std::vector<std::string> finished, checkpointed;
   for (const auto& n : names) {
@@ -167,9 +168,11 @@ TEST(Sweep, ASweepKilledMidwayAndRerunCompletesEveryCaseExactlyOnce) {
 
   const RunResult r = sheetflow_in(tmp.path(), "sweep s.sweep.toml -o out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find(std::to_string(finished.size()) + " done, " + std::to_string(4 - finished.size()) + " to run"),
-            std::string::npos)
-      << r.err;
+  if (cases_die_with_it) {  // else cases may finish between the kill and the rerun
+    EXPECT_NE(r.err.find(std::to_string(finished.size()) + " done, " + std::to_string(4 - finished.size()) + " to run"),
+              std::string::npos)
+        << r.err;
+  }
   for (const auto& n : names) {
     EXPECT_EQ(state_of(cases / n), "done") << n;
     EXPECT_EQ(count_of(read_text(cases / n / "stdout.log"), "\nresults: "), 1u) << n << ": completed exactly once";
@@ -181,6 +184,16 @@ TEST(Sweep, ASweepKilledMidwayAndRerunCompletesEveryCaseExactlyOnce) {
   // Resumed bit for bit: the table of a sweep never interrupted.
   ASSERT_EQ(sheetflow_in(tmp.path(), "sweep s.sweep.toml -o whole -q -w 2").exit_code, 0);
   EXPECT_EQ(read_text(tmp.path() / "out" / "sweep.csv"), read_text(tmp.path() / "whole" / "sweep.csv"));
+}
+
+TEST(Sweep, ASweepKilledMidwayWithItsCasesAndRerunCompletesEveryCaseExactlyOnce) {
+  kill_midway_and_rerun("/bin/kill -KILL -- -$(cat sweep.pid) 2>/dev/null; sleep 0.2", true);  // the process group
+}
+
+// The sweep process alone: its cases get SIGTERM from its death and checkpoint while the rerun starts, so the
+// rerun's cases wait for their folders' locks (and do not run a case that finished meanwhile again).
+TEST(Sweep, ASweepKilledAloneAndRerunAtOnceCompletesEveryCaseExactlyOnce) {
+  kill_midway_and_rerun("kill -KILL $(cat sweep.pid)", false);
 }
 
 TEST(Sweep, CollectRebuildsTheTableFromTheCaseFoldersAndTheFolderStandsForItsSweepFile) {

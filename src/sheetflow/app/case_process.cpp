@@ -21,13 +21,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The running binary itself: the same version runs every case, wherever the sweep was started from.
-std::string own_binary() {
-  std::vector<char> path(4096);
-  const ssize_t n = ::readlink("/proc/self/exe", path.data(), path.size() - 1);
-  if (n <= 0)
-    throw std::runtime_error("cannot find the sheetflow binary (/proc/self/exe): " + std::string(std::strerror(errno)));
-  return std::string(path.data(), static_cast<std::size_t>(n));
+// The running binary itself, by its /proc name: the same version runs every case even if the file it was
+// started from is rebuilt or removed during the sweep (its checkpoints need that version).
+constexpr const char* kOwnBinary = "/proc/self/exe";
+
+// Written by the child before exec (write(2) only: async-signal-safe).
+void say(const char* text) {
+  const auto n = static_cast<ssize_t>(std::strlen(text));
+  if (::write(2, text, static_cast<std::size_t>(n)) != n) return;
 }
 
 // What the case printed as its error: from its last "sheetflow: error:" on, else its last lines.
@@ -81,7 +82,6 @@ CaseProcess start_case(const fs::path& dir, std::size_t index, const std::vector
   p.status.started_utc = utc_now();
   write_case_status(dir, p.status);
 
-  const std::string binary = own_binary();
   std::string shown = "sheetflow";
   for (const auto& a : args) shown += " " + a;
   const std::string header = "=== attempt " + std::to_string(p.status.attempts) + " on " + host + " (rank " +
@@ -91,29 +91,52 @@ CaseProcess start_case(const fs::path& dir, std::size_t index, const std::vector
   p.stderr_from = fs::file_size(dir / "stderr.log");
 
   // Everything the child needs, made before fork: between fork and exec only async-signal-safe calls.
-  std::vector<std::string> argv_text{binary};
+  std::vector<std::string> argv_text{"sheetflow"};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string folder = dir.string();
+  const bool angle = args.front() == "critical-angle";
   const pid_t parent = ::getpid();
   p.started = std::chrono::steady_clock::now();
+  // The sweep's stop signals are held across fork: a signal arriving before the child has its default
+  // handlers back would otherwise be caught by the child's copy of the sweep's handler and lost.
+  sigset_t stops, before;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  ::sigprocmask(SIG_BLOCK, &stops, &before);
   p.pid = ::fork();
-  if (p.pid < 0) throw std::runtime_error("cannot start a process for " + folder + ": " + std::strerror(errno));
   if (p.pid == 0) {
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::sigprocmask(SIG_SETMASK, &before, nullptr);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(128 + SIGTERM);  // the sweep died before the line above
     if (::chdir(folder.c_str()) != 0) ::_exit(126);
-    // Inherited across exec and held until the case's process ends, also when its sweep is gone.
-    const int lock = ::open(".lock", O_RDWR | O_CREAT, 0644);
-    if (lock < 0 || ::flock(lock, LOCK_EX) != 0) ::_exit(126);
     const int out = ::open("stdout.log", O_WRONLY | O_APPEND | O_CREAT, 0644);
     const int err = ::open("stderr.log", O_WRONLY | O_APPEND | O_CREAT, 0644);
     if (out < 0 || err < 0 || ::dup2(out, 1) < 0 || ::dup2(err, 2) < 0) ::_exit(126);
-    ::execv(argv[0], argv.data());
+    // Inherited across exec and held until the case's process ends, also when its sweep is gone. A case
+    // still running from a killed sweep holds it: wait for it, and if it finished meanwhile, do not rerun it.
+    const int lock = ::open(".lock", O_RDWR | O_CREAT, 0644);
+    if (lock < 0 || ::flock(lock, LOCK_EX) != 0) {
+      say("sheetflow: error: cannot lock .lock in the case folder (the file system must support flock, e.g. "
+          "Lustre mounted with -o flock)\n");
+      ::_exit(126);
+    }
+    // case_finished (io/sweep_table.cpp), in calls that are safe here.
+    if (::access("summary.json", F_OK) == 0 && ::access("checkpoint.bin", F_OK) != 0 &&
+        (!angle || ::access("critical_angle.csv", F_OK) == 0))
+      ::_exit(0);
+    ::execv(kOwnBinary, argv.data());
+    say("sheetflow: error: cannot run the sweep's own binary (/proc/self/exe)\n");
     ::_exit(127);
   }
+  const int fork_errno = errno;
+  ::sigprocmask(SIG_SETMASK, &before, nullptr);
+  if (p.pid < 0) throw std::runtime_error("cannot start a process for " + folder + ": " + std::strerror(fork_errno));
   return p;
 }
 
@@ -144,7 +167,8 @@ CaseStatus finish_case(const CaseProcess& p, int wait_status, const std::string&
     else if (s.exit_code == 0)
       s.error = "the case ended without its final outputs (summary.json)";
     else if (s.exit_code == 126 || s.exit_code == 127)
-      s.error = "the case could not be started in " + p.dir.string();
+      s.error = "the case could not be started in " + p.dir.string() +
+                (error_text(log).empty() ? std::string() : ": " + error_text(log));
     else
       s.error = error_text(log);
     if (s.error.empty()) s.error = "exited with code " + std::to_string(s.exit_code) + " and printed no error";

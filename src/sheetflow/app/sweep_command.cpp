@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -82,9 +83,17 @@ int lock_folder(const fs::path& dir) {
   const fs::path file = dir / ".sweep.lock";
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot write in " + dir.string() + ": " + std::strerror(errno));
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
-    throw std::runtime_error("another sweep is running in " + dir.string() + " (it holds " + file.string() +
-                             "); wait for it to end or stop it first");
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EWOULDBLOCK)
+      throw std::runtime_error("another sweep is running in " + dir.string() + " (it holds " + file.string() +
+                               "); wait for it to end or stop it first");
+    throw std::runtime_error("cannot lock " + file.string() + ": " + std::strerror(errno) +
+                             " (the sweep folder's file system must support flock, e.g. Lustre mounted with -o flock)");
+  }
+  // Left by a sweep killed while replacing sweep.csv or sweep.resolved.toml: never results.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(e.path(), ec);
   return fd;
 }
 
@@ -232,7 +241,12 @@ int sweep(const SweepArgs& a) {
     if (message.rfind("run\n", 0) != 0) return 0;
     const std::size_t end = message.find('\n', 4);
     s.dir = message.substr(4, end - 4);
-    s.plan = parse_sweep_plan(message.substr(end + 1), "the sweep plan from rank 0");
+    try {
+      s.plan = parse_sweep_plan(message.substr(end + 1), "the sweep plan from rank 0");
+    } catch (const std::exception& e) {
+      std::cerr << "sheetflow: error on rank " << ranks.rank() << ": " << e.what() << "\n";
+      ranks.abort(1);  // rank 0 would wait for this one for ever
+    }
   }
 
   ScheduleOutcome outcome;

@@ -25,13 +25,15 @@ void add_joined(std::string& text, const char* separator, const std::string& pie
   text += piece;
 }
 
-// File-name safe: letters, digits and . _ + - are kept, anything else becomes '-'.
+// File-name safe: letters, digits and . _ + - are kept, anything else becomes '-'; a name of dots only
+// ("." or "..", which would name the cases folder or the sweep folder) becomes dashes.
 std::string name_safe(const std::string& text) {
   std::string out;
   for (const char ch : text) {
     const bool keep = std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '+' || ch == '-';
     out += keep ? ch : '-';
   }
+  if (out.find_first_not_of('.') == std::string::npos) out.assign(out.size(), '-');
   return out;
 }
 

@@ -52,8 +52,11 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
   s.command = t["command"].value_or(std::string{});
   if (s.command != "run" && s.command != "sheet-flow" && s.command != "critical-angle")
     throw bad("`command` must be run, sheet-flow or critical-angle");
-  s.workers = static_cast<unsigned>(t["workers"].value_or(std::int64_t{1}));
-  s.threads = static_cast<int>(t["threads"].value_or(std::int64_t{1}));
+  const std::int64_t workers = t["workers"].value_or(std::int64_t{1}), threads = t["threads"].value_or(std::int64_t{1});
+  if (workers < 1 || workers > 1024) throw bad("`workers` must be between 1 and 1024");
+  if (threads < 1 || threads > 1024) throw bad("`threads` must be between 1 and 1024");
+  s.workers = static_cast<unsigned>(workers);
+  s.threads = static_cast<int>(threads);
   s.checkpoint_minutes = t["checkpoint_minutes"].value_or(10.0);
   s.checkpoint_steps = static_cast<std::uint64_t>(t["checkpoint_steps"].value_or(std::int64_t{0}));
   const toml::array* columns = t["columns"].as_array();
