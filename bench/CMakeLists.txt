@@ -12,3 +12,7 @@ endif()
 # Cross-code comparison with LAMMPS and LIGGGHTS (bench/compare.sh, bench/compare/RESULTS.md).
 add_executable(sheetflow_compare_bed ${CMAKE_CURRENT_SOURCE_DIR}/compare/compare_bed.cpp)
 target_link_libraries(sheetflow_compare_bed PRIVATE sheetflow_core sheetflow_warnings)
+
+# The King case's step against body order and threads (docs/PERFORMANCE.md, "Threads on the King bed").
+add_executable(sheetflow_king_order ${CMAKE_CURRENT_SOURCE_DIR}/compare/king_order.cpp)
+target_link_libraries(sheetflow_king_order PRIVATE sheetflow_core sheetflow_warnings)

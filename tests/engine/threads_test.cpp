@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "../testing/scene.hpp"
 #include "sheetflow/engine/simulation.hpp"
+#include "sheetflow/fluid/free_stream.hpp"
 
 namespace sheetflow {
 namespace {
@@ -20,12 +22,19 @@ struct ThreadedRun {
   std::uint64_t most_contacts = 0;  // the largest contact count seen at the end of any 100 steps
 };
 
-ThreadedRun run_with_threads(int threads, int steps) {
+// wet: the grains in a 20-slab column of water under a strong wave (the fluid exchange is threaded too).
+ThreadedRun run_with_threads(int threads, int steps, bool wet = false) {
   LinearSpringDashpotParams p;
   p.normal_stiffness = 8000.0;
   EngineOptions o{1.0e-6, 0.2 * 2.0 * r1, {}};
   o.threads = threads;
-  ThreadedRun r{Simulation(testing::tumbling_grains(r1), ContactLaw{LinearSpringDashpot{p}}, o)};
+  std::optional<FluidCoupling> fluid;
+  if (wet) {
+    FluidColumnSettings column;
+    column.slabs = 20;
+    fluid.emplace(FluidColumn(column), FreeStream::sine(2.0, 0.02), CouplingSettings{});
+  }
+  ThreadedRun r{Simulation(testing::tumbling_grains(r1), ContactLaw{LinearSpringDashpot{p}}, o, std::move(fluid))};
   for (int done = 0; done < steps; done += 100) {
     r.sim.run_steps(100);
     r.most_contacts = std::max<std::uint64_t>(r.most_contacts, r.sim.contact_stats().contacts);
@@ -34,13 +43,35 @@ ThreadedRun run_with_threads(int threads, int steps) {
 }
 
 TEST(Threads, TwoThreadsTwiceGiveTheSameRunBitForBit) {
-  const ThreadedRun ra = run_with_threads(2, 15000), rb = run_with_threads(2, 15000);
-  const Simulation &a = ra.sim, &b = rb.sim;
-  ASSERT_GT(ra.most_contacts, 1u) << "the grains collide";
-  for (std::size_t i = 0; i < a.world().bodies.size(); ++i) {
-    EXPECT_EQ(a.world().bodies.position[i], b.world().bodies.position[i]) << "body " << i;
-    EXPECT_EQ(a.world().bodies.angular_momentum[i], b.world().bodies.angular_momentum[i]) << "body " << i;
+  for (const bool wet : {false, true}) {
+    const ThreadedRun ra = run_with_threads(2, 15000, wet), rb = run_with_threads(2, 15000, wet);
+    const Simulation &a = ra.sim, &b = rb.sim;
+    ASSERT_GT(ra.most_contacts, 1u) << "the grains collide";
+    for (std::size_t i = 0; i < a.world().bodies.size(); ++i) {
+      EXPECT_EQ(a.world().bodies.position[i], b.world().bodies.position[i]) << "body " << i << (wet ? ", wet" : "");
+      EXPECT_EQ(a.world().bodies.angular_momentum[i], b.world().bodies.angular_momentum[i]) << "body " << i;
+    }
+    if (wet) {
+      const auto ua = a.fluid()->column().velocity(), ub = b.fluid()->column().velocity();
+      for (std::size_t k = 0; k < ua.size(); ++k) EXPECT_EQ(ua[k], ub[k]) << "slab " << k;
+    }
   }
+}
+
+TEST(Threads, OneAndTwoThreadsMoveGrainsAndWaterAlikeUnderAWave) {
+  const ThreadedRun one = run_with_threads(1, 15000, true), two = run_with_threads(2, 15000, true);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < one.sim.world().bodies.size(); ++i)
+    worst = std::max(worst, norm(one.sim.world().bodies.position[i] - two.sim.world().bodies.position[i]));
+  EXPECT_LT(worst, 1e-6 * r1) << "largest position difference, m";
+  const auto u1 = one.sim.fluid()->column().velocity(), u2 = two.sim.fluid()->column().velocity();
+  double moved = 0.0;
+  for (std::size_t k = 0; k < u1.size(); ++k) {
+    EXPECT_NEAR(u1[k], u2[k], 1e-9) << "slab " << k << " (m/s)";
+    moved = std::max(moved, std::abs(u1[k]));
+  }
+  EXPECT_GT(moved, 0.1) << "the wave moved the water";
+  EXPECT_NEAR(one.sim.fluid()->force_on_fixed_bodies_N(), two.sim.fluid()->force_on_fixed_bodies_N(), 1e-12);
 }
 
 TEST(Threads, OneAndTwoThreadsFollowTheSameMotion) {

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "sheetflow/coupling/drag_law.hpp"
+#include "sheetflow/parallel/thread_part.hpp"
 
 namespace sheetflow {
 
@@ -37,7 +39,7 @@ void FluidCoupling::attach(World& w) {
   }
 }
 
-void FluidCoupling::exchange(World& w, double t, double dt) {
+void FluidCoupling::exchange(World& w, double t, double dt, int threads) {
   Bodies& b = w.bodies;
   if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::exchange before attach");
   const std::size_t n = column_.slabs();
@@ -54,69 +56,106 @@ void FluidCoupling::exchange(World& w, double t, double dt) {
   const double cm = s_.added_mass_coefficient;
   pressure_gradient_ = dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
   const double inv_area = 1.0 / w.box.plan_area();
-  std::fill(source_.begin(), source_.end(), 0.0);
-  std::fill(inertia_.begin(), inertia_.end(), 0.0);
-  std::fill(drag_.begin(), drag_.end(), 0.0);
   beta_.resize(b.size());
   slab_.resize(b.size());
+  // Each thread sums its contiguous part of the bodies into its own slab sums; the parts are then added in
+  // thread order, so a run repeats bit for bit for a given thread count (one thread: the plain sum).
+  const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+  part_source_.assign(parts * n, 0.0);
+  part_inertia_.assign(parts * n, 0.0);
+  part_drag_.assign(parts * n, 0.0);
+  part_fixed_x_.assign(parts, 0.0);
+  bad_body_.assign(parts, b.size());
 
+  auto u = column_.velocity();
+  const double top = column_.height_m();
   // Pass 1: buoyancy and pressure gradient on the grains; drag factors from the slip at the start of the
   // step; and each slab's implicit terms. For a grain of effective mass M = m + α (α = ρ V c_m, φ = m/M)
   // feeling the other x forces F, the fluid receives −φ [β (u' − u_s) + α ∂u/∂t'] + (α/M) F once the grain's
   // own added-mass acceleration is eliminated (eq. 2.9 solved for du_s/dt).
-  auto u = column_.velocity();
-  const double top = column_.height_m();
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    const std::size_t k = slab_of(b.position[i].z, dz, n);
-    // A grain above the column (while a bed dropped from higher up settles) is in water that the column
-    // does not model: it feels buoyancy, the pressure gradient, and dilute drag and added mass against the
-    // top slab's flow, and adds nothing to the column's concentration or momentum (docs/MODEL.md).
-    const bool above = b.position[i].z >= top;
-    const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-    const double beta = drag_factor_with_correction(norm(slip), d_n_[i], above ? 1.0 : correction_[k], rho, nu);
-    const double alpha = rho * b.volume[i] * cm;
-    slab_[i] = k;
-    beta_[i] = beta;
-    if (above && !b.frozen(i)) {
+  const auto first_pass = [&](std::size_t i0, std::size_t i1, double* source, double* inertia, double* drag) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t k = slab_of(b.position[i].z, dz, n);
+      // A grain above the column (while a bed dropped from higher up settles) is in water that the column
+      // does not model: it feels buoyancy, the pressure gradient, and dilute drag and added mass against the
+      // top slab's flow, and adds nothing to the column's concentration or momentum (docs/MODEL.md).
+      const bool above = b.position[i].z >= top;
+      const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
+      const double beta = drag_factor_with_correction(norm(slip), d_n_[i], above ? 1.0 : correction_[k], rho, nu);
+      const double alpha = rho * b.volume[i] * cm;
+      slab_[i] = k;
+      beta_[i] = beta;
+      if (above && !b.frozen(i)) {
+        b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
+        continue;
+      }
+      if (b.frozen(i)) {
+        inertia[k] += alpha * inv_area;
+        drag[k] += beta * inv_area;
+        continue;
+      }
       b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
-      continue;
+      const double phi = b.mass[i] * b.inv_mass[i];
+      inertia[k] += phi * alpha * inv_area;
+      drag[k] += phi * beta * inv_area;
+      source[k] += (phi * beta * b.velocity[i].x + alpha * b.inv_mass[i] * b.force[i].x) * inv_area;
     }
-    if (b.frozen(i)) {
-      inertia_[k] += alpha * inv_area;
-      drag_[k] += beta * inv_area;
-      continue;
-    }
-    b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
-    const double phi = b.mass[i] * b.inv_mass[i];
-    inertia_[k] += phi * alpha * inv_area;
-    drag_[k] += phi * beta * inv_area;
-    source_[k] += (phi * beta * b.velocity[i].x + alpha * b.inv_mass[i] * b.force[i].x) * inv_area;
-  }
-
-  if (dt > 0.0) {
-    std::copy(u.begin(), u.end(), previous_u_.begin());
-    column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
-    for (std::size_t k = 0; k < n; ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
-  }
-
+  };
   // Pass 2: drag at the new fluid velocity and the added mass of its acceleration.
+  const auto second_pass = [&](std::size_t i0, std::size_t i1, double& fixed_x, std::size_t& bad) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t k = slab_[i];
+      const double alpha = rho * b.volume[i] * cm;
+      const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
+      if (b.frozen(i)) {
+        fixed_x += beta_[i] * slip.x + alpha * dudt_[k];
+        continue;
+      }
+      b.force[i] += slip * beta_[i] + Vec3{alpha * dudt_[k], 0.0, 0.0};
+      if (!std::isfinite(b.force[i].x) && bad == b.size()) bad = i;
+    }
+  };
+  const auto sum_parts = [&](std::vector<double>& into, const std::vector<double>& part) {
+    std::fill(into.begin(), into.end(), 0.0);
+    for (std::size_t p = 0; p < parts; ++p)
+      for (std::size_t k = 0; k < n; ++k) into[k] += part[p * n + k];
+  };
+
+  std::exception_ptr failure;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const ThreadPart me = this_thread_part();
+    const std::size_t i0 = me.begin(b.size()), i1 = me.end(b.size()), off = me.index * n;
+    first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off);
+#pragma omp barrier
+#pragma omp single
+    {
+      sum_parts(source_, part_source_);
+      sum_parts(inertia_, part_inertia_);
+      sum_parts(drag_, part_drag_);
+      if (dt > 0.0) {
+        std::copy(u.begin(), u.end(), previous_u_.begin());
+        try {  // an exception must not leave the parallel region: kept and thrown after it
+          column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
+        } catch (...) {
+          failure = std::current_exception();
+        }
+        for (std::size_t k = 0; k < n; ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
+      }
+    }  // the implicit barrier of `single`: every thread sees the new u and du/dt
+    if (!failure) second_pass(i0, i1, part_fixed_x_[me.index], bad_body_[me.index]);
+  }
+  if (failure) std::rethrow_exception(failure);
   fixed_force_x_ = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
+  for (std::size_t p = 0; p < parts; ++p) fixed_force_x_ += part_fixed_x_[p];
+  for (const std::size_t i : bad_body_) {
+    if (i == b.size()) continue;
     const std::size_t k = slab_[i];
-    const double alpha = rho * b.volume[i] * cm;
-    const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-    if (b.frozen(i)) {
-      fixed_force_x_ += beta_[i] * slip.x + alpha * dudt_[k];
-      continue;
-    }
-    b.force[i] += slip * beta_[i] + Vec3{alpha * dudt_[k], 0.0, 0.0};
-    if (!std::isfinite(b.force[i].x)) {
-      std::ostringstream m;
-      m << "body " << i << " at z = " << b.position[i].z << " m: non-finite fluid force on the grain (slab " << k
-        << ", u = " << u[k] << " m/s, du/dt = " << dudt_[k]
-        << " m/s^2); lower the time step (time.steps_per_contact) or check the grain and fluid settings";
-      throw std::runtime_error(m.str());
-    }
+    std::ostringstream m;
+    m << "body " << i << " at z = " << b.position[i].z << " m: non-finite fluid force on the grain (slab " << k
+      << ", u = " << u[k] << " m/s, du/dt = " << dudt_[k]
+      << " m/s^2); lower the time step (time.steps_per_contact) or check the grain and fluid settings";
+    throw std::runtime_error(m.str());
   }
 }
 

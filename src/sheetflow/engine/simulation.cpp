@@ -40,7 +40,7 @@ void Simulation::compute_forces(double step_dt, double t) {
       },
       law_);
   // Last: the fluid's reaction needs each body's other forces; the fluid advances here in a step.
-  if (fluid_) fluid_->exchange(world_, t, step_dt);
+  if (fluid_) fluid_->exchange(world_, t, step_dt, options_.threads);
 }
 
 void Simulation::refresh_forces() {
