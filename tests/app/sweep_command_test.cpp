@@ -3,6 +3,8 @@
 // rebuilt on demand, and the sweeps' folders feeding the figure commands.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -175,12 +177,20 @@ void kill_midway_and_rerun(const std::string& kill, bool cases_die_with_it) {
   }
   for (const auto& n : names) {
     EXPECT_EQ(state_of(cases / n), "done") << n;
-    EXPECT_EQ(count_of(read_text(cases / n / "stdout.log"), "\nresults: "), 1u) << n << ": completed exactly once";
+    const std::size_t completions = count_of(read_text(cases / n / "stdout.log"), "\nresults: ");
+    // A case whose outputs were whole at the kill may have died before printing its last line.
+    if (std::find(finished.begin(), finished.end(), n) != finished.end())
+      EXPECT_LE(completions, 1u) << n << ": completed at most once";
+    else
+      EXPECT_EQ(completions, 1u) << n << ": completed exactly once";
   }
   for (const auto& n : finished)
     EXPECT_NE(read_text(cases / n / "status.toml").find("attempts = 1"), std::string::npos) << n << " was not rerun";
-  for (const auto& n : checkpointed)
-    EXPECT_NE(read_text(cases / n / "stderr.log").find("continuing from"), std::string::npos) << n << ": resumed";
+  // (Killed alone, a sweep's cases stop on their own, or finish first if they are near their end.)
+  if (cases_die_with_it) {
+    for (const auto& n : checkpointed)
+      EXPECT_NE(read_text(cases / n / "stderr.log").find("continuing from"), std::string::npos) << n << ": resumed";
+  }
   // Resumed bit for bit: the table of a sweep never interrupted.
   ASSERT_EQ(sheetflow_in(tmp.path(), "sweep s.sweep.toml -o whole -q -w 2").exit_code, 0);
   EXPECT_EQ(read_text(tmp.path() / "out" / "sweep.csv"), read_text(tmp.path() / "whole" / "sweep.csv"));
