@@ -66,5 +66,26 @@ TEST(Determinism, OneCaseRunTwiceOnTwoThreadsWritesIdenticalFiles) {
                                {"timeseries.csv", "final_state.csv", "fluid_profiles.csv", "fluid_series.csv"});
 }
 
+// More than one thread and no OMP_WAIT_POLICY: the program runs itself again with spinning threads (faster on
+// idle cores); how threads wait changes nothing in the results.
+TEST(Determinism, TwoThreadsThatSpinWhileTheyWaitWriteTheFilesOfTwoThreadsThatSleep) {
+  testing::TempFolder tmp;
+  // 3 ms (2 000 steps): spinning threads that share their cores with other tests wait long at each barrier.
+  std::string text = kCase;
+  text.replace(text.find("duration_s = 0.08"), std::string("duration_s = 0.08").size(), "duration_s = 0.003");
+  testing::write_text(tmp.path() / "case.toml", text);
+  std::string run = "'";  // piece by piece: GCC 12 misreports "literal" + std::string as -Wrestrict
+  run += SHEETFLOW_BINARY;
+  run += "' run --threads 2 case.toml -o ";
+  const testing::RunResult spinning = testing::shell_in(tmp.path(), "env -u OMP_WAIT_POLICY " + run + "spinning");
+  ASSERT_EQ(spinning.exit_code, 0) << spinning.err;
+  EXPECT_NE(spinning.err.find("; 2 threads (OMP_WAIT_POLICY=active)"), std::string::npos) << spinning.err;
+  const testing::RunResult sleeping = testing::shell_in(tmp.path(), "OMP_WAIT_POLICY=passive " + run + "sleeping");
+  ASSERT_EQ(sleeping.exit_code, 0) << sleeping.err;
+  EXPECT_NE(sleeping.err.find("; 2 threads (OMP_WAIT_POLICY=passive)"), std::string::npos) << sleeping.err;
+  testing::expect_same_results(tmp.path() / "spinning", tmp.path() / "sleeping",
+                               {"timeseries.csv", "final_state.csv", "fluid_profiles.csv", "fluid_series.csv"});
+}
+
 }  // namespace
 }  // namespace sheetflow

@@ -5,8 +5,10 @@
 #include <iostream>
 
 #include "sheetflow/app/commands.hpp"
+#include "sheetflow/app/threads_option.hpp"
 
 int main(int argc, char** argv) {
+  sheetflow::app::spin_waiting_threads_when_asked(argc, argv);
   CLI::App cli{"sheetflow " SHEETFLOW_VERSION
                " - discrete-element model of sheet-flow sediment transport under waves"};
   cli.require_subcommand(1);

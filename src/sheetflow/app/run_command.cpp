@@ -118,10 +118,10 @@ int run(const RunOptions& a) {
   } else if (!a.quiet) {
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies, %zu fixed, %zu balls; dt = %.4g s = t_c/%.1f (contact duration t_c = %.4g s "
-                 "of the lightest pair, m* = %.4g kg); %.4g s to simulate\n",
+                 "of the lightest pair, m* = %.4g kg); %.4g s to simulate; %s\n",
                  spec.title.c_str(), mobile, fixed, sim->world().balls.size(), setup.time_step.dt,
                  setup.time_step.steps_per_contact(), setup.time_step.contact_duration, setup.lightest_pair_mass_kg,
-                 spec.time.duration_s);
+                 spec.time.duration_s, threads_text(sim->options().threads).c_str());
   }
   std::optional<RunPosition> resume;
   if (fs::exists(checkpoint)) {

@@ -84,9 +84,10 @@ int run(const RunOptions& a) {
   if (!a.quiet)
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies (%s), %zu fixed; tan(beta) = %g; dt = %.4g s = t_c/%.1f; settle %.3g s, "
-                 "then %zu periods of %.4g s (first %zu not scored); %d thread(s)\n",
+                 "then %zu periods of %.4g s (first %zu not scored); %s\n",
                  spec.title.c_str(), mobile, shape_name(spec).c_str(), fixed, spec.domain.bed_slope, setup.time_step.dt,
-                 setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods, threads);
+                 setup.time_step.steps_per_contact(), s.settle_s, s.periods, s.period_s, s.discarded_periods,
+                 threads_text(threads).c_str());
   // A checkpoint left by an interrupted run of this case (the folder holds this case: prepare_run_folder
   // checked it) is continued, by `resume` or by the same command again; --overwrite starts again.
   const fs::path checkpoint = dir / "checkpoint.bin";

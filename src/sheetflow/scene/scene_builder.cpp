@@ -137,9 +137,11 @@ void place_lattice(World& w, const GrainGroupSpec& g, std::size_t gi, const std:
 }
 
 void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::vector<CompositeShape>& shapes,
-                  double density, Rng& rng) {
+                  double density, Rng& rng, bool bottom_up) {
   std::vector<Vec3> centres;
   std::vector<double> radii;
+  std::vector<BodyInit> inits;
+  std::vector<std::size_t> shape_of;
   const double z_top = g.z_max_m.value();
   // Largest first: small grains fill the gaps the large ones leave (identical grains keep their order).
   std::vector<std::size_t> order(g.count);
@@ -176,8 +178,18 @@ void place_random(World& w, const GrainGroupSpec& g, std::size_t gi, const std::
     BodyInit init;
     init.position = centres.back();
     init.orientation = g.orientation == Orientation::random ? random_orientation(rng) : Quat{};
-    add_body(w, shapes[k], density, init);
+    inits.push_back(init);
+    shape_of.push_back(k);
   }
+  // bottom_up: numbered from the bottom up, as the lattice numbers them, so that the threads' contiguous
+  // parts of the bodies (and of their balls and pairs) are layers of the bed sharing few contacts; else in
+  // the order of placement.
+  std::vector<std::size_t> numbering(inits.size());
+  for (std::size_t k = 0; k < numbering.size(); ++k) numbering[k] = k;
+  if (bottom_up)
+    std::stable_sort(numbering.begin(), numbering.end(),
+                     [&](std::size_t a, std::size_t b) { return inits[a].position.z < inits[b].position.z; });
+  for (const std::size_t k : numbering) add_body(w, shapes[shape_of[k]], density, inits[k]);
 }
 
 void restore_state(World& w, const CaseSpec& spec) {
@@ -310,7 +322,10 @@ World build_world(const CaseSpec& spec) {
     std::vector<CompositeShape> shapes;
     for (const double d : draw_diameters(g, rng)) shapes.push_back(make_shape(g, d));
     if (g.placement == Placement::lattice) place_lattice(w, g, gi, shapes, density, rng);
-    else place_random(w, g, gi, shapes, density, rng);
+    // A sheet-flow bed is stepped on several threads: its bodies are numbered from the bottom up (measured
+    // 1.7x on two threads against 1.6x in placement order, docs/PERFORMANCE.md). Other cases keep the
+    // placement order, in which their documented seeds were measured.
+    else place_random(w, g, gi, shapes, density, rng, spec.sheet_flow.has_value());
   }
   check_initial_overlaps(w);
   return w;
