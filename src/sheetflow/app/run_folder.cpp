@@ -23,6 +23,8 @@ std::string case_body(const std::string& text) {
   return out;
 }
 
+}  // namespace
+
 // Whether an earlier resolved case describes the same run. Read back through the current reader first, so
 // that a key added since (with its default) does not make an unfinished run of the same case "different".
 bool same_case(const std::string& previous, const std::string& resolved) {
@@ -33,8 +35,6 @@ bool same_case(const std::string& previous, const std::string& resolved) {
     return false;  // a key since removed or renamed: not provably the same case
   }
 }
-
-}  // namespace
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text) {
   write_file_atomically(path.string(), text);

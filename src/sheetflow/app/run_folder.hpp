@@ -16,6 +16,11 @@ std::filesystem::path prepare_run_folder(const std::string& dir, const std::stri
 // outputs up to the last sound output time (`.partial`), failed_state.csv, and checkpoint.bin if one was saved.
 void report_failed_run(const std::filesystem::path& dir);
 
+// Whether an earlier resolved case text describes the same case as `resolved` (comment lines and
+// output.directory aside; the earlier one read back through this version's reader, so that a key added since
+// with its default does not make it "different").
+bool same_case(const std::string& previous, const std::string& resolved);
+
 void write_text_atomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace sheetflow::app

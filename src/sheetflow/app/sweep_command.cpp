@@ -12,10 +12,10 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/mpi_ranks.hpp"
+#include "sheetflow/app/run_folder.hpp"
 #include "sheetflow/app/sweep_schedule.hpp"
 #include "sheetflow/io/atomic_file.hpp"
 #include "sheetflow/io/case_reader.hpp"
@@ -57,25 +57,6 @@ Sweep load(const SweepArgs& a) {
   }
   if (a.workers) s.plan.settings.workers = *a.workers;
   return s;
-}
-
-// The case text without its comment lines (which name the program version).
-std::string body(const std::string& text) {
-  std::istringstream in(text);
-  std::string line, out;
-  while (std::getline(in, line))
-    if (line.rfind('#', 0) != 0) out += line + "\n";
-  return out;
-}
-
-// Whether an existing case.toml describes the same case, also when written by a version with fewer keys.
-bool same_case(const std::string& old_text, const std::string& new_text) {
-  if (body(old_text) == body(new_text)) return true;
-  try {
-    return body(write_case_toml(read_case_text(old_text, "case.toml"))) == body(new_text);
-  } catch (const std::exception&) {
-    return false;
-  }
 }
 
 // Held while this sweep works in the folder (closed on exec: the cases do not inherit it).
