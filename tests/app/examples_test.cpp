@@ -148,7 +148,7 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  ASSERT_EQ(example_sweeps().size(), 3u);
+  ASSERT_EQ(example_sweeps().size(), 4u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -176,6 +176,24 @@ TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
     c.title = king.title;
     c.output.directory = king.output.directory;
     EXPECT_EQ(write_case_toml(c), write_case_toml(king)) << f4.cases[i].name;
+  }
+}
+
+TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
+  const SweepPlan s = expand_sweep(read_sweep_file((examples_dir / "critical_angle_sensitivity.sweep.toml").string()));
+  ASSERT_EQ(s.cases.size(), 50u);
+  const CaseSpec base = read_case_file((examples_dir / "critical_angle" / "figure3.toml").string());
+  for (const SweepCase& k : s.cases) {
+    const CaseSpec c = read_case_text(k.case_toml, k.name);
+    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u);
+    const bool sphere = c.critical_angle->gamma2_rad[0] == 0.0;
+    // How many settings differ from figure 3's: hold time, hidden caps, rolling resistance.
+    const int changed = (c.critical_angle->hold_s != base.critical_angle->hold_s) +
+                        (c.contact.hidden_cap_filter != base.contact.hidden_cap_filter) +
+                        (c.material.contact.rolling_friction != base.material.contact.rolling_friction);
+    const bool reference = k.name.find("reference") != std::string::npos;
+    EXPECT_EQ(changed, reference ? 0 : 1) << k.name;
+    EXPECT_EQ(sphere, k.name.find("spheres") != std::string::npos || k.name.rfind("rolling", 0) == 0) << k.name;
   }
 }
 
