@@ -158,7 +158,8 @@ TEST(ErrorCatalogue, ACheckpointThatIsDamagedForeignOrMissingItsOutputsIsRefused
   fs::remove(dir / "out" / "snapshots.h5.partial");
   EXPECT_EQ(resume_error(dir), error +
                                    "out/snapshots.h5.partial is missing: the checkpoint needs its first 7 frames; "
-                                   "start the run again with --overwrite\n");
+                                   "start the run again with --overwrite, or continue without them: sheetflow "
+                                   "resume RUN_DIR --restart-snapshots\n");
   restore(dir);
   write_text(dir / "out" / "snapshots.h5.partial", "not HDF5\n");
   EXPECT_EQ(resume_error(dir), error +

@@ -3,6 +3,7 @@
 // run; damaged checkpoints and checkpoints of another version are refused by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <random>
@@ -96,6 +97,39 @@ TEST(Resume, ASheetFlowRunKilledHalfWayThroughWritingACheckpointResumesFromThePr
   const RunResult r = sheetflow_in(tmp.path(), "resume -q parts");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_same_results(tmp.path() / "whole", tmp.path() / "parts", kSheetFlowFiles);
+}
+
+TEST(Resume, ASheetFlowRunMovedWithoutItsSnapshotFileContinuesWithANewOneFromTheCheckpoint) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", tiny_sheet_flow());
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o whole").exit_code, 0);
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o parts --stop-at-s 0.07").exit_code, 0);
+  fs::remove(tmp.path() / "parts" / "snapshots.h5.partial");  // the big file left behind when the folder moved
+  RunResult r = sheetflow_in(tmp.path(), "resume -q parts");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("snapshots.h5.partial is missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--restart-snapshots"), std::string::npos) << "the error names the way on: " << r.err;
+  r = sheetflow_in(tmp.path(), "resume parts --no-plot --restart-snapshots");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("frames before it are not kept"), std::string::npos) << r.err;
+  for (const auto& f : kSheetFlowFiles)
+    EXPECT_EQ(read_text(tmp.path() / "parts" / f), read_text(tmp.path() / "whole" / f)) << f;
+  // The new snapshot file holds the uninterrupted run's last frames, from the checkpoint's time on.
+  const auto whole = testing::datasets_of(tmp.path() / "whole" / "snapshots.h5");
+  const auto parts = testing::datasets_of(tmp.path() / "parts" / "snapshots.h5");
+  ASSERT_EQ(parts.size(), whole.size());
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    const auto& [name, all] = whole[k];
+    const auto& tail = parts[k].second;
+    ASSERT_EQ(parts[k].first, name);
+    ASSERT_LE(tail.size(), all.size()) << name;
+    EXPECT_TRUE(std::equal(tail.begin(), tail.end(), all.end() - static_cast<std::ptrdiff_t>(tail.size()))) << name;
+    if (name == "time") {
+      ASSERT_FALSE(tail.empty());
+      EXPECT_LT(tail.size(), all.size()) << "the frames before the checkpoint are gone";
+      EXPECT_GE(tail.front(), 0.07 - 1e-9) << "the first kept frame is at or after the checkpoint";
+    }
+  }
 }
 
 TEST(Resume, ARunKilledHalfWayThroughASnapshotFrameResumesWithEveryFrameWhole) {

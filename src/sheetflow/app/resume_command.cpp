@@ -16,7 +16,7 @@ namespace {
 
 struct ResumeArgs {
   std::string dir;
-  bool quiet = false, no_plot = false;
+  bool quiet = false, no_plot = false, restart_snapshots = false;
   double stop_at_s = 0.0;
 };
 
@@ -37,6 +37,7 @@ int resume(const ResumeArgs& a) {
   o.no_plot = o.no_plot || a.no_plot;
   o.stop_at_s = a.stop_at_s;
   o.resuming = true;
+  o.restart_snapshots = a.restart_snapshots;
   if (o.command == "run") return run_case(o);
   if (o.command == "sheet-flow") return run_sheet_flow_case(o);
   return run_critical_angle_case(o);
@@ -54,6 +55,9 @@ void add_resume_command(CLI::App& cli) {
   sub->add_option("--stop-at-s", args->stop_at_s,
                   "Stop again after this much simulated time (s, from the run's start) with a checkpoint")
       ->check(CLI::PositiveNumber);
+  sub->add_flag("--restart-snapshots", args->restart_snapshots,
+                "Start a new snapshot file at the checkpoint's time, dropping the frames before it (for a run "
+                "folder moved without its snapshots.h5.partial); the other outputs are whole");
   sub->callback([args]() {
     if (const int code = resume(*args); code != 0) throw CLI::RuntimeError(code);
   });

@@ -128,6 +128,7 @@ int run(const RunOptions& a) {
     resume = RunPosition::decode(read_checkpoint(checkpoint.string(), *sim), checkpoint.string());
     if (!a.quiet)
       std::fprintf(stderr, "  continuing from %s at t = %.6g s\n", checkpoint.c_str(), sim->world().time);
+    if (a.restart_snapshots) restart_snapshots(resume->snapshots, sim->world().time, a.quiet);
   } else if (a.resuming && !a.quiet) {
     std::fprintf(stderr, "  no checkpoint in %s: starting the run from its beginning\n", dir.c_str());
   }

@@ -85,4 +85,11 @@ void report_failed_run(const std::filesystem::path& dir) {
   std::cerr << ".\n";
 }
 
+void restart_snapshots(SnapshotWriter::Resume& resume, double t_s, bool quiet) {
+  if (!quiet)
+    std::cerr << "  --restart-snapshots: a new snapshots.h5 from t = " << t_s << " s; the "
+              << resume.frames << " frames before it are not kept\n";
+  resume.frames = 0;
+}
+
 }  // namespace sheetflow::app

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <string>
 
+#include "sheetflow/io/snapshot_writer.hpp"
+
 namespace sheetflow::app {
 
 // Creates `dir` and writes case.resolved.toml. A folder that already holds a run of a different resolved
@@ -20,6 +22,10 @@ void report_failed_run(const std::filesystem::path& dir);
 // output.directory aside; the earlier one read back through this version's reader, so that a key added since
 // with its default does not make it "different").
 bool same_case(const std::string& previous, const std::string& resolved);
+
+// `resume --restart-snapshots`: the snapshot file starts again at time t_s (s) with no earlier frame, the
+// next frame where the checkpoint's file would have had it. Says so on stderr unless quiet.
+void restart_snapshots(SnapshotWriter::Resume& resume, double t_s, bool quiet);
 
 void write_text_atomically(const std::filesystem::path& path, const std::string& text);
 

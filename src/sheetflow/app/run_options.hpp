@@ -20,6 +20,7 @@ struct RunOptions {
   std::uint64_t checkpoint_steps = 0; // steps between checkpoints (0: not by steps)
   double stop_at_s = 0.0;         // stop (with a checkpoint) after this much simulated time; 0: run to the end
   bool resuming = false;          // set by `resume`: continue from the folder's checkpoint
+  bool restart_snapshots = false; // `resume --restart-snapshots`: a new snapshot file from the checkpoint on
 };
 
 // --checkpoint-minutes and --checkpoint-steps, and --stop-at-s.

@@ -103,6 +103,7 @@ int run(const RunOptions& a) {
     blob.get(sizes);
     blob.get(snapshot_resume.frames);
     blob.get(snapshot_resume.next_time_s);
+    if (a.restart_snapshots) restart_snapshots(snapshot_resume, sim->world().time, a.quiet);
     resume = SheetFlowState::decode(state);
     writer = std::make_unique<SheetFlowWriter>(dir.string(), sizes);
     if (!a.quiet)

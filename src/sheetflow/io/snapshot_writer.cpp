@@ -191,7 +191,8 @@ SnapshotWriter::SnapshotWriter(std::string path, const Simulation& sim, const Sn
   const std::string old_name = partial_of(path_);
   if (resume.frames > 0 && !reopen_finished_output(path_))
     throw std::runtime_error(old_name + " is missing: the checkpoint needs its first " +
-                             std::to_string(resume.frames) + " frames; start the run again with --overwrite");
+                             std::to_string(resume.frames) + " frames; start the run again with --overwrite, or continue "
+                             "without them: sheetflow resume RUN_DIR --restart-snapshots");
   // A file left by a killed writer is opened as a reader: single-writer mode keeps it consistent.
   h5::Handle old;
   if (resume.frames > 0) {
