@@ -16,10 +16,29 @@ option(SHEETFLOW_BUILD_TESTS "Build the test suite" ON)
 option(SHEETFLOW_BUILD_BENCH "Build the benchmarks" ON)
 option(SHEETFLOW_FUZZ "Build the libFuzzer targets of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 
-# Portable optimisation: x86-64-v2 runs on every x86-64 machine since ~2009.
+# Optimisation target. "auto" (the default) builds for x86-64-v3 (AVX2 and FMA: Intel since 2013, AMD since
+# 2015) when the building machine runs it, else for x86-64-v2 (every x86-64 machine since ~2009); v3 is
+# ~15 % faster on the King bed (docs/PERFORMANCE.md, session 9). A binary for other machines: set
+# -DSHEETFLOW_MARCH=x86-64-v2. FMA changes round-off, so runs built for v2 and v3 differ like runs with
+# different thread counts (the same statistics, not the same bits).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(SHEETFLOW_MARCH "auto" CACHE STRING "x86-64 target (-march=...): auto, x86-64-v2, x86-64-v3, native")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_compile_options(-march=x86-64-v2)
+  set(sheetflow_march "${SHEETFLOW_MARCH}")
+  if(sheetflow_march STREQUAL "auto")
+    include(CheckCXXSourceRuns)
+    set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+                          SHEETFLOW_HOST_RUNS_X86_64_V3)
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(SHEETFLOW_HOST_RUNS_X86_64_V3)
+      set(sheetflow_march "x86-64-v3")
+    else()
+      set(sheetflow_march "x86-64-v2")
+    endif()
+  endif()
+  message(STATUS "sheetflow: -march=${sheetflow_march}")
+  add_compile_options(-march=${sheetflow_march})
 endif()
 
 add_library(sheetflow_warnings INTERFACE)

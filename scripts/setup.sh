@@ -12,7 +12,7 @@ packages=(
   libhdf5-dev zlib1g-dev
   libopenmpi-dev openmpi-bin   # sheetflow sweep under mpirun or srun (MPI ranks)
   python3 python3-matplotlib python3-numpy python3-h5py
-  paraview xvfb xauth   # the test that opens snapshots in ParaView (pvbatch, headless under xvfb-run)
+  paraview python3-paraview xvfb xauth   # the test that opens snapshots in ParaView (pvbatch under xvfb-run)
   clang libclang-rt-14-dev libomp-dev llvm   # scripts/fuzz.sh: libFuzzer, OpenMP for clang, llvm-symbolizer
 )
 if [ "${1:-}" = --test ]; then
