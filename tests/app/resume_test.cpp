@@ -81,6 +81,23 @@ TEST(Resume, TwoThreadRunsResumeBitForBitAtTheirThreadCount) {
   expect_same_results(tmp.path() / "whole", tmp.path() / "parts", kRunFiles);
 }
 
+TEST(Resume, ARunContinuedOnMoreThreadsSaysSoRecordsItAndEndsWhole) {
+  TempFolder tmp;
+  write_text(tmp.path() / "case.toml", tiny_dry_run());
+  ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml -o whole").exit_code, 0);
+  ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml -o parts --stop-at-s 0.051").exit_code, 0);
+  const RunResult r = sheetflow_in(tmp.path(), "resume parts --threads 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("not bit for bit"), std::string::npos) << "the change is announced: " << r.err;
+  EXPECT_NE(read_text(tmp.path() / "parts" / "run.toml").find("threads = 2"), std::string::npos)
+      << "a later resume continues on the new count";
+  EXPECT_FALSE(fs::exists(tmp.path() / "parts" / "checkpoint.bin"));
+  const std::string a = read_text(tmp.path() / "whole" / "timeseries.csv");
+  const std::string b = read_text(tmp.path() / "parts" / "timeseries.csv");
+  EXPECT_EQ(std::count(b.begin(), b.end(), '\n'), std::count(a.begin(), a.end(), '\n')) << "every output time";
+  EXPECT_EQ(b.substr(0, a.size() / 3), a.substr(0, a.size() / 3)) << "the part before the stop is untouched";
+}
+
 TEST(Resume, ASheetFlowRunKilledHalfWayThroughWritingACheckpointResumesFromThePreviousOne) {
   TempFolder tmp;
   write_text(tmp.path() / "case.toml", tiny_sheet_flow());

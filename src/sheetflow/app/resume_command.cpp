@@ -18,6 +18,7 @@ struct ResumeArgs {
   std::string dir;
   bool quiet = false, no_plot = false, restart_snapshots = false;
   double stop_at_s = 0.0;
+  int threads = -1;  // -1: the count the run was started with (run.toml)
 };
 
 int resume(const ResumeArgs& a) {
@@ -38,6 +39,12 @@ int resume(const ResumeArgs& a) {
   o.stop_at_s = a.stop_at_s;
   o.resuming = true;
   o.restart_snapshots = a.restart_snapshots;
+  if (a.threads >= 0 && a.threads != o.threads) {
+    if (!a.quiet)
+      std::cerr << "  --threads " << a.threads << ": continuing with another thread count than the run's " << o.threads
+                << " (the same physics; not bit for bit the files of an uninterrupted run)\n";
+    o.threads = a.threads;
+  }
   if (o.command == "run") return run_case(o);
   if (o.command == "sheet-flow") return run_sheet_flow_case(o);
   return run_critical_angle_case(o);
@@ -55,6 +62,10 @@ void add_resume_command(CLI::App& cli) {
   sub->add_option("--stop-at-s", args->stop_at_s,
                   "Stop again after this much simulated time (s, from the run's start) with a checkpoint")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", args->threads,
+                  "Continue with this many OpenMP threads (0: every core) instead of the run's own count; the "
+                  "files then differ from an uninterrupted run's by round-off")
+      ->check(CLI::Range(0, 1024));
   sub->add_flag("--restart-snapshots", args->restart_snapshots,
                 "Start a new snapshot file at the checkpoint's time, dropping the frames before it (for a run "
                 "folder moved without its snapshots.h5.partial); the other outputs are whole");

@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -35,7 +36,10 @@ void spin_waiting_threads_when_asked(int argc, char** argv) {
     if (a == "--threads" && k + 1 < argc) threads = std::atoi(argv[k + 1]);
     else if (a.rfind("--threads=", 0) == 0) threads = std::atoi(a.c_str() + std::strlen("--threads="));
   }
-  if (argc > 2 && std::string(argv[1]) == "resume") {  // continues with the threads its run was started with
+  const bool threads_given = std::any_of(argv + 1, argv + argc, [](const char* a) {
+    return std::string(a).rfind("--threads", 0) == 0;
+  });
+  if (argc > 2 && std::string(argv[1]) == "resume" && !threads_given) {  // the threads its run was started with
     try {
       threads = read_run_record(argv[2]).threads;
     } catch (const std::exception&) {
