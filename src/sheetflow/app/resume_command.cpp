@@ -67,8 +67,8 @@ void add_resume_command(CLI::App& cli) {
                   "files then differ from an uninterrupted run's by round-off")
       ->check(CLI::Range(0, 1024));
   sub->add_flag("--restart-snapshots", args->restart_snapshots,
-                "Start a new snapshot file at the checkpoint's time, dropping the frames before it (for a run "
-                "folder moved without its snapshots.h5.partial); the other outputs are whole");
+                "run, sheet-flow: start a new snapshot file at the checkpoint's time, dropping the frames before "
+                "it (for a run folder moved without its snapshots.h5.partial); the other outputs are whole");
   sub->callback([args]() {
     if (const int code = resume(*args); code != 0) throw CLI::RuntimeError(code);
   });
