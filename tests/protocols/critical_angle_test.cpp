@@ -61,7 +61,10 @@ TEST(CriticalAngle, AFrictionlessBedFailsBelowAFrictionalOne) {
     double sum = 0.0;
     for (const auto& job : critical_angle_jobs(spec)) {
       const CriticalAngleOutcome out = run_critical_angle_job(spec, job);
-      sum += out.tilt.failed ? out.tilt.critical_deg : 45.0;  // 45: max_deg, the bed never failed
+      // 45: max_deg, the bed never failed; 0: the start angle, for a bed that was not even stable there (the
+      // protocol then reports no critical angle, NaN: a frictionless bed may still creep when the tilt begins).
+      const double critical = std::isnan(out.tilt.critical_deg) ? 0.0 : out.tilt.critical_deg;
+      sum += out.tilt.failed ? critical : 45.0;
     }
     return sum / 3.0;
   };
