@@ -9,10 +9,12 @@ forcing (T = 4.64 s after 1.5 s of settling, the first period not scored). docs/
 Usage: python3 tools/king_progress.py RUN_DIR [RUN_DIR]
 """
 import csv, sys, os, numpy as np
+from sheetflow_csv import result_path
 def rd(path):
-    p = path if os.path.exists(path) else path + ".partial"
+    """Rows of RUN/NAME (or its .partial), and whether it is the .partial; a torn last row is dropped."""
+    p = result_path(os.path.dirname(path), os.path.basename(path))
     with open(p) as f:
-        r = list(csv.DictReader(f))
+        r = [row for row in csv.DictReader(f) if None not in row.values()]
     return r, p.endswith(".partial")
 for run in sys.argv[1:]:
     cyc, part = rd(os.path.join(run, "cycles.csv"))
