@@ -76,6 +76,9 @@ find_package(MPI REQUIRED COMPONENTS CXX)
 file(GLOB_RECURSE SHEETFLOW_SOURCES CONFIGURE_DEPENDS src/sheetflow/*.cpp)
 list(FILTER SHEETFLOW_SOURCES EXCLUDE REGEX ".*/app/main\\.cpp$")
 add_library(sheetflow_core STATIC ${SHEETFLOW_SOURCES})
+# The pair loop's batched contact law vectorizes only with these (src/sheetflow/contact/pair_contacts.cpp).
+set_source_files_properties(src/sheetflow/contact/pair_contacts.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 target_include_directories(sheetflow_core PUBLIC src)
 target_link_libraries(sheetflow_core PUBLIC tomlplusplus::tomlplusplus CLI11::CLI11 OpenMP::OpenMP_CXX PkgConfig::HDF5
                       ZLIB::ZLIB PRIVATE sheetflow_warnings)

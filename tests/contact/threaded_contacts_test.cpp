@@ -19,25 +19,7 @@ namespace {
 
 constexpr double r1 = 0.5e-3;  // m
 
-// 150 spheres and beach-sand grains dropped at random into a small periodic box on a floor, overlapping one
-// another and the floor, moving and spinning: every kind of contact at once, and pairs between any two parts.
-World crowded_grains(std::uint64_t seed) {
-  World w = testing::empty_world({0.0, 0.0, 0.0}, {12.0 * r1, 12.0 * r1, 40.0 * r1}, {0.0, 0.0, -9.81});
-  w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int k = 0; k < 150; ++k) {
-    BodyInit init;
-    init.position = {12.0 * r1 * u(rng), 12.0 * r1 * u(rng), 0.7 * r1 + 8.0 * r1 * u(rng)};
-    init.orientation = testing::random_orientation(rng);
-    init.velocity = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};                          // m/s
-    init.angular_velocity = {400.0 * u(rng) - 200, 400.0 * u(rng) - 200, 400.0 * u(rng) - 200};  // rad/s
-    init.frozen = k % 25 == 0;  // a few fixed grains: pairs with one infinite mass
-    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : testing::beach_sand(r1), 2650.0, init);
-  }
-  update_derived_state(w);
-  return w;
-}
+World crowded_grains(std::uint64_t seed) { return testing::crowded_grains(r1, seed); }
 
 struct Evaluated {
   World world;

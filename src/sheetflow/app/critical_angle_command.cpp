@@ -158,7 +158,8 @@ int run(const RunOptions& a) {
     std::fprintf(stderr, "done in %s\n",
                  format_duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()).c_str());
   if (!a.no_plot) run_plot_script("plot_critical_angle.py", dir);
-  std::cout << "results: " << dir.string() << "/ (critical_angle.csv, summary.json, figure3.png, repeats/)\n";
+  std::cout << "results: " << dir.string() << "/ (critical_angle.csv, summary.json, "
+            << (a.no_plot ? "" : "figure3.png, ") << "repeats/)\n";
   return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "sheetflow/app/commands.hpp"
 #include "sheetflow/app/plot_script.hpp"
@@ -181,9 +182,10 @@ int run(const RunOptions& a) {
                  format_duration(r.wall_seconds).c_str());
   }
   if (!a.no_plot) run_plot_script("plot_sheet_flow.py", dir);
-  std::cout << "results: " << dir.string()
-            << "/ (flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv, "
-            << (snapshots ? "snapshots.h5, snapshots.xdmf/.xmf, " : "") << "flux.png, profiles.png)\n";
+  std::string files = "flux.csv, cycles.csv, profiles.csv, summary.json, final_state.csv";
+  if (snapshots) files += ", snapshots.h5, snapshots.xdmf/.xmf";
+  if (!a.no_plot) files += ", flux.png, profiles.png";
+  std::cout << "results: " << dir.string() << "/ (" << files << ")\n";
   return 0;
 }
 

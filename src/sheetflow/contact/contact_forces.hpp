@@ -6,7 +6,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/contact/pair_batch.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world.hpp"
 
@@ -79,66 +81,67 @@ inline void merge(ContactStats& into, const ContactStats& s) {
 }
 
 // The contacts of pairs [pair_begin, pair_end), their forces and torques added into force[] and torque[]
-// (indexed by body). Rolling: the law's rolling moment too (a template parameter, so that the default,
-// without it, pays nothing per contact). Walls are a separate function, accumulate_walls.
+// (indexed by body), in list order. The law runs a batch of touching pairs at a time (pair_batch.hpp).
+// Rolling: the law's rolling moment too (a template parameter, so that the default, without it, pays
+// nothing per contact). Walls are a separate function, accumulate_walls.
 template <bool Rolling, class Law>
 void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const ContactOptions& opt, double dt,
                       std::size_t pair_begin, std::size_t pair_end, Vec3* force, Vec3* torque, ContactStats& stats) {
   const auto& bodies = w.bodies;
-  const auto& balls = w.balls;
-  const auto& first = list.first();
-  const auto& second = list.second();
-  auto& springs = list.springs();
-  auto& rolling = list.rolling_moments();
-  const PeriodicImage image = w.box.image();
-  const auto no_contact = [&](std::size_t p) {
-    springs[p] = Vec3{};
-    if constexpr (Rolling) rolling[p] = Vec3{};
+  Vec3* springs = list.springs().data();
+  Vec3* rolling = Rolling ? list.rolling_moments().data() : nullptr;
+  PairBatch b;
+  std::size_t settled = pair_begin;  // history of the pairs before this one is settled
+  const auto clear_apart = [&](std::size_t upto) {  // pairs apart keep no history
+    for (; settled < upto; ++settled) {
+      springs[settled] = Vec3{};
+      if constexpr (Rolling) rolling[settled] = Vec3{};
+    }
   };
-
-  for (std::size_t p = pair_begin; p < pair_end; ++p) {
-    const std::uint32_t i = first[p], j = second[p];
-    const Vec3 d = image(balls.position[j] - balls.position[i]);
-    const double ri = balls.radius[i], rj = balls.radius[j];
-    const double dist2 = norm2(d), reach = ri + rj;
-    if (dist2 >= reach * reach) {
-      no_contact(p);
-      continue;
+  for (std::size_t p = pair_begin; p < pair_end;) {
+    const std::size_t next = fill_touching(w, list.first().data(), list.second().data(), p, pair_end, b);
+    gather_touching(w, list.first().data(), list.second().data(), springs, opt.hidden_cap_filter, b);
+    batch_forces(law, dt, b, springs);
+    for (std::size_t k = 0; k < b.size; ++k) {
+      clear_apart(b.pair[k]);
+      ++settled;
+      if (b.visible[k] == 0.0) {
+        if constexpr (Rolling) rolling[b.pair[k]] = Vec3{};
+        ++stats.hidden_dropped;
+        continue;
+      }
+      const std::uint32_t bi = b.body_i[k], bj = b.body_j[k];
+      const Vec3 f{b.fx[k], b.fy[k], b.fz[k]};
+      force[bi] += f;
+      torque[bi] += Vec3{b.tix[k], b.tiy[k], b.tiz[k]};
+      force[bj] -= f;
+      torque[bj] -= Vec3{b.tjx[k], b.tjy[k], b.tjz[k]};
+      const double ri = b.ri[k], rj = b.rj[k];
+      if constexpr (Rolling) {
+        const Vec3 n{b.nx[k], b.ny[k], b.nz[k]};
+        const Vec3 m = law.rolling_moment(rolling[b.pair[k]], n, bodies.angular_velocity[bi] - bodies.angular_velocity[bj],
+                                          ri * rj / (ri + rj), -dot(f, n), dt);
+        torque[bi] += m;
+        torque[bj] -= m;
+      }
+      if (b.imi[k] == 0.0) stats.force_from_fixed -= f;
+      else if (b.imj[k] == 0.0) stats.force_from_fixed += f;
+      ++stats.contacts;
+      stats.mobile_ends += (b.imi[k] != 0.0) + (b.imj[k] != 0.0);
+      track_overlap(stats, b.overlap[k], 2.0 * std::min(ri, rj), b.ball_i[k]);
     }
-    const double dist = std::sqrt(dist2);
-    const double overlap = reach - dist;
-    const Vec3 n = d * (1.0 / dist);
-    const std::uint32_t bi = balls.body[i], bj = balls.body[j];
-    // Contact point at the middle of the overlap; arms from each body's CM.
-    const Vec3 arm_i = (balls.position[i] - bodies.position[bi]) + (ri - 0.5 * overlap) * n;
-    const Vec3 arm_j = (balls.position[j] - bodies.position[bj]) - (rj - 0.5 * overlap) * n;
-    if (opt.hidden_cap_filter &&
-        !(on_visible_cap(w, i, bi, arm_i) && on_visible_cap(w, j, bj, arm_j))) {
-      no_contact(p);
-      ++stats.hidden_dropped;
-      continue;
-    }
-    const Vec3 vc = (bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm_i)) -
-                    (bodies.velocity[bj] + cross(bodies.angular_velocity[bj], arm_j));
-    const double m_eff = 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]);
-    const Vec3 f = law.force(overlap, n, vc, m_eff, springs[p], dt);
-    force[bi] += f;
-    torque[bi] += cross(arm_i, f);
-    force[bj] -= f;
-    torque[bj] -= cross(arm_j, f);
-    if constexpr (Rolling) {
-      const Vec3 m = law.rolling_moment(rolling[p], n, bodies.angular_velocity[bi] - bodies.angular_velocity[bj],
-                                        ri * rj / reach, -dot(f, n), dt);
-      torque[bi] += m;
-      torque[bj] -= m;
-    }
-    if (bodies.inv_mass[bi] == 0.0) stats.force_from_fixed -= f;
-    else if (bodies.inv_mass[bj] == 0.0) stats.force_from_fixed += f;
-    ++stats.contacts;
-    stats.mobile_ends += (bodies.inv_mass[bi] != 0.0) + (bodies.inv_mass[bj] != 0.0);
-    track_overlap(stats, overlap, 2.0 * std::min(ri, rj), i);
+    clear_apart(next);
+    p = next;
   }
 }
+
+// Compiled once, in pair_contacts.cpp, with the flags its batched law needs to vectorize.
+extern template void accumulate_pairs<false, LinearSpringDashpot>(World&, NeighbourList&, const LinearSpringDashpot&,
+                                                                 const ContactOptions&, double, std::size_t,
+                                                                 std::size_t, Vec3*, Vec3*, ContactStats&);
+extern template void accumulate_pairs<true, LinearSpringDashpot>(World&, NeighbourList&, const LinearSpringDashpot&,
+                                                                const ContactOptions&, double, std::size_t,
+                                                                std::size_t, Vec3*, Vec3*, ContactStats&);
 
 // The contacts of balls [ball_begin, ball_end) with every wall, added into force[] and torque[].
 template <bool Rolling, class Law>

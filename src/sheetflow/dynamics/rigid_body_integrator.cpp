@@ -142,35 +142,43 @@ inline void renormalise(Quat& q) {
 
 namespace {
 
-// The drift of bodies [begin, end).
+// The drift of bodies [begin, end). Each body's new state is computed in locals and its derived state from
+// them: reading back what was just stored, in other widths, stalls the store-to-load forwarding.
 void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
+  Vec3 waiting_x;
+  Quat waiting_q;
+  Vec3 waiting_l;
+  const auto finish = [&](std::size_t k, const Vec3& x, Quat q, const Vec3& l) {
+    renormalise(q);
+    b.position[k] = x;
+    b.orientation[k] = q;
+    b.angular_momentum[k] = l;
+    set_derived_state(w, k, x, q, l);
+  };
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
-    b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
+    const Vec3 x = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
+    Quat q = b.orientation[i];
+    Vec3 l = b.angular_momentum[i];
     if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
-      isotropic_free_rotation(b.orientation[i], b.angular_momentum[i], inv_i.x, dt);
-      renormalise(b.orientation[i]);
-      update_derived_state(w, i);
+      isotropic_free_rotation(q, l, inv_i.x, dt);
+      finish(i, x, q, l);
     } else if (waiting == none) {
-      waiting = i;
+      waiting = i, waiting_x = x, waiting_q = q, waiting_l = l;
     } else {
-      split_free_rotation(b.orientation[waiting], b.angular_momentum[waiting], b.inv_inertia[waiting],
-                          b.orientation[i], b.angular_momentum[i], inv_i, dt);
-      for (const std::size_t k : {waiting, i}) {
-        renormalise(b.orientation[k]);
-        update_derived_state(w, k);
-      }
+      split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], q, l, inv_i, dt);
+      finish(waiting, waiting_x, waiting_q, waiting_l);
+      finish(i, x, q, l);
       waiting = none;
     }
   }
   if (waiting != none) {
-    split_free_rotation(b.orientation[waiting], b.angular_momentum[waiting], b.inv_inertia[waiting], dt);
-    renormalise(b.orientation[waiting]);
-    update_derived_state(w, waiting);
+    split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
+    finish(waiting, waiting_x, waiting_q, waiting_l);
   }
 }
 

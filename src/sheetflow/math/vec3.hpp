@@ -31,6 +31,10 @@ constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 // Component-wise product (principal-frame inertia times angular velocity).
 constexpr Vec3 hadamard(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 constexpr double norm2(const Vec3& a) { return dot(a, a); }
+// c ? a : b, component by component (a select, not a branch: vectorizes).
+constexpr Vec3 select(bool c, const Vec3& a, const Vec3& b) {
+  return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z};
+}
 inline double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
 inline bool is_finite(const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 

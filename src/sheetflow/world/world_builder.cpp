@@ -59,18 +59,8 @@ std::uint32_t add_body(World& w, const CompositeShape& shape, double density, co
 }
 
 void update_derived_state(World& w, std::size_t i) {
-  auto& b = w.bodies;
-  const Quat& q = b.orientation[i];
-  b.angular_velocity[i] = b.angular_velocity_of(i);
-  // R(q) e_z, the third column of the rotation matrix, written out.
-  const Vec3 axis{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
-  b.axis[i] = axis;
-  const std::uint32_t end = b.first_ball[i] + b.ball_count[i];
-  for (std::uint32_t k = b.first_ball[i]; k < end; ++k) {
-    // The balls of a composite sit on its symmetry axis (a sphere's at its centre): no full rotation needed.
-    const Vec3& o = w.balls.offset[k];
-    w.balls.position[k] = b.position[i] + (o.x == 0.0 && o.y == 0.0 ? o.z * axis : rotate(q, o));
-  }
+  const auto& b = w.bodies;
+  set_derived_state(w, i, b.position[i], b.orientation[i], b.angular_momentum[i]);
 }
 
 void update_derived_state(World& w) {

@@ -38,7 +38,9 @@ class LinearSpringDashpot {
 
   // overlap > 0 (m); n: unit normal from a to b; vc: velocity of a's contact point minus b's (m/s);
   // m_eff: reduced mass of the two bodies (kg); spring: tangential displacement, updated in place (m).
-  // Returns the force on a (N); b receives its negative.
+  // Returns the force on a (N); b receives its negative. Written without branches (both sides of each
+  // choice computed, one selected) so that a loop of it over a batch of contacts vectorizes (pair_batch.hpp);
+  // the selected values are those of the plain if/else form.
   Vec3 force(double overlap, const Vec3& n, const Vec3& vc, double m_eff, Vec3& spring, double dt) const {
     const double vn = dot(vc, n);  // > 0 while approaching
     const double gamma_n = two_beta_sqrt_kn_ * std::sqrt(m_eff);
@@ -47,19 +49,21 @@ class LinearSpringDashpot {
 
     // Keep the spring in the current tangent plane, with its length (the contact frame turns).
     const double s_old2 = norm2(spring);
-    spring -= dot(spring, n) * n;
-    const double s_new2 = norm2(spring);
-    if (s_new2 > 0.0) spring *= std::sqrt(s_old2 / s_new2);
-    spring += vt * dt;
+    Vec3 s = spring - dot(spring, n) * n;
+    const double s_new2 = norm2(s);
+    const bool turned = s_new2 > 0.0;
+    const double stretch = std::sqrt(s_old2 / (turned ? s_new2 : 1.0));
+    s *= turned ? stretch : 1.0;
+    s += vt * dt;
 
     const double gamma_t = gt_ratio_ * gamma_n;
-    Vec3 ft = -kt_ * spring - gamma_t * vt;
+    Vec3 ft = -kt_ * s - gamma_t * vt;
     const double ft2 = norm2(ft), cap = mu_ * fn;
-    if (ft2 > cap * cap) {
-      // Sliding: the force sits on the Coulomb cone and the spring is set to match it.
-      ft *= cap / std::sqrt(ft2);
-      spring = -(ft + gamma_t * vt) / kt_;
-    }
+    // Sliding: the force sits on the Coulomb cone and the spring is set to match it.
+    const bool sliding = ft2 > cap * cap;
+    const double shrink = cap / std::sqrt(sliding ? ft2 : 1.0);
+    ft *= sliding ? shrink : 1.0;
+    spring = select(sliding, -(ft + gamma_t * vt) / kt_, s);
     return ft - fn * n;
   }
 

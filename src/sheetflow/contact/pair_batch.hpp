@@ -1,0 +1,136 @@
+// Ball-pair contacts a batch at a time, so that the contact law runs several contacts per instruction
+// (SIMD). Three passes per batch: (1) the distance test over listed pairs, keeping the touching ones'
+// indices without a branch; (2) gathering each touching pair's balls, bodies and spring into
+// structure-of-arrays rows; (3) the law over the batch, one plain loop of arithmetic and selects the compiler vectorizes;
+// then the forces are added to the bodies in list order, as the one-pair-at-a-time loop added them.
+// Same arithmetic as that loop (SPEC §3), same order of sums. docs/PERFORMANCE.md, session 10.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#include "sheetflow/math/vec3.hpp"
+#include "sheetflow/world/world.hpp"
+
+namespace sheetflow {
+
+// One batch of touching pairs, as rows of plain arrays (one array per component).
+struct alignas(64) PairBatch {
+  static constexpr std::size_t kCapacity = 64;  // a multiple of kLanes
+  // Rows are filled up to a multiple of kLanes (the last pair repeated), so that every contact goes through
+  // the vector body of the law's loop and none through its scalar remainder: a contact's forces then do not
+  // depend on where in a batch it falls (where a thread's part of the list starts), bit for bit.
+  static constexpr std::size_t kLanes = 4;
+  std::size_t size = 0, rows = 0;
+  std::uint32_t pair[kCapacity], ball_i[kCapacity], ball_j[kCapacity], body_i[kCapacity], body_j[kCapacity];
+  // Separation j - i (minimum image, m), radii (m), spring history (m).
+  double dx[kCapacity], dy[kCapacity], dz[kCapacity], ri[kCapacity], rj[kCapacity];
+  double sx[kCapacity], sy[kCapacity], sz[kCapacity];
+  // Gathered from the bodies: ball centre minus body CM (m), velocities (m/s, rad/s), inverse masses (1/kg),
+  // cap_side * body axis and cap_side * cap_plane of each ball (zero: no cap test).
+  double oix[kCapacity], oiy[kCapacity], oiz[kCapacity], ojx[kCapacity], ojy[kCapacity], ojz[kCapacity];
+  double vix[kCapacity], viy[kCapacity], viz[kCapacity], vjx[kCapacity], vjy[kCapacity], vjz[kCapacity];
+  double wix[kCapacity], wiy[kCapacity], wiz[kCapacity], wjx[kCapacity], wjy[kCapacity], wjz[kCapacity];
+  double imi[kCapacity], imj[kCapacity];
+  double aix[kCapacity], aiy[kCapacity], aiz[kCapacity], ajx[kCapacity], ajy[kCapacity], ajz[kCapacity];
+  double pi[kCapacity], pj[kCapacity];
+  // Results: force on body i (N; j gets its negative), torques about each CM (N m), the unit normal,
+  // the overlap (m) and whether the contact counts (1) or falls on a hidden cap (0).
+  double fx[kCapacity], fy[kCapacity], fz[kCapacity];
+  double tix[kCapacity], tiy[kCapacity], tiz[kCapacity], tjx[kCapacity], tjy[kCapacity], tjz[kCapacity];
+  double nx[kCapacity], ny[kCapacity], nz[kCapacity], overlap[kCapacity];
+  double visible[kCapacity];
+};
+
+namespace detail {
+
+// Pass 1: from pair `p` on, the distance test, until the batch is full or `end` is reached; returns the next
+// pair to test. Each pair's index is written to the next free row and kept only if the pair touches (no
+// branch on the test, whose outcome no predictor can learn).
+inline std::size_t fill_touching(const World& w, const std::uint32_t* first, const std::uint32_t* second,
+                                 std::size_t p, std::size_t end, PairBatch& b) {
+  const PeriodicImage image = w.box.image();
+  const Vec3* pos = w.balls.position.data();
+  const double* radius = w.balls.radius.data();
+  std::size_t n = 0;
+  for (; p < end && n < PairBatch::kCapacity; ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    const Vec3 d = image(pos[j] - pos[i]);
+    const double reach = radius[i] + radius[j];
+    b.pair[n] = static_cast<std::uint32_t>(p);
+    n += norm2(d) < reach * reach;
+  }
+  b.size = n;
+  return p;
+}
+
+// Pass 2: each touching pair's balls, bodies and spring, in rows. cap_filter = false: no cap test (rows of
+// zeros).
+inline void gather_touching(const World& w, const std::uint32_t* first, const std::uint32_t* second,
+                            const Vec3* springs, bool cap_filter, PairBatch& b) {
+  const auto& bodies = w.bodies;
+  const auto& balls = w.balls;
+  const PeriodicImage image = w.box.image();
+  b.rows = (b.size + PairBatch::kLanes - 1) / PairBatch::kLanes * PairBatch::kLanes;
+  for (std::size_t k = 0; k < b.rows; ++k) {
+    const std::uint32_t p = b.pair[std::min(k, b.size - 1)], i = first[p], j = second[p];
+    const std::uint32_t bi = balls.body[i], bj = balls.body[j];
+    b.ball_i[k] = i;
+    b.ball_j[k] = j;
+    b.body_i[k] = bi;
+    b.body_j[k] = bj;
+    const Vec3 d = image(balls.position[j] - balls.position[i]);
+    b.dx[k] = d.x, b.dy[k] = d.y, b.dz[k] = d.z, b.ri[k] = balls.radius[i], b.rj[k] = balls.radius[j];
+    const Vec3 s = springs[p];
+    b.sx[k] = s.x, b.sy[k] = s.y, b.sz[k] = s.z;
+    const Vec3 oi = balls.position[i] - bodies.position[bi], oj = balls.position[j] - bodies.position[bj];
+    b.oix[k] = oi.x, b.oiy[k] = oi.y, b.oiz[k] = oi.z, b.ojx[k] = oj.x, b.ojy[k] = oj.y, b.ojz[k] = oj.z;
+    const Vec3 vi = bodies.velocity[bi], vj = bodies.velocity[bj];
+    b.vix[k] = vi.x, b.viy[k] = vi.y, b.viz[k] = vi.z, b.vjx[k] = vj.x, b.vjy[k] = vj.y, b.vjz[k] = vj.z;
+    const Vec3 wi = bodies.angular_velocity[bi], wj = bodies.angular_velocity[bj];
+    b.wix[k] = wi.x, b.wiy[k] = wi.y, b.wiz[k] = wi.z, b.wjx[k] = wj.x, b.wjy[k] = wj.y, b.wjz[k] = wj.z;
+    b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
+    // cap_side * (axis . arm - cap_plane) >= 0 is (cap_side axis) . arm - cap_side cap_plane >= 0 exactly
+    // (cap_side is -1, 0 or 1).
+    const double si = cap_filter ? balls.cap_side[i] : 0.0, sj = cap_filter ? balls.cap_side[j] : 0.0;
+    const Vec3 ai = si * bodies.axis[bi], aj = sj * bodies.axis[bj];
+    b.aix[k] = ai.x, b.aiy[k] = ai.y, b.aiz[k] = ai.z, b.ajx[k] = aj.x, b.ajy[k] = aj.y, b.ajz[k] = aj.z;
+    b.pi[k] = si * balls.cap_plane[i], b.pj[k] = sj * balls.cap_plane[j];
+  }
+}
+
+// Pass 3: the contact law over the batch; springs back into the list. One loop of arithmetic and selects.
+// (The springs of listed pairs apart are cleared by the caller.)
+template <class Law>
+void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
+  for (std::size_t k = 0; k < b.rows; ++k) {
+    const Vec3 d{b.dx[k], b.dy[k], b.dz[k]};
+    const double ri = b.ri[k], rj = b.rj[k];
+    const double dist = std::sqrt(norm2(d));
+    const double overlap = (ri + rj) - dist;
+    const Vec3 n = d * (1.0 / dist);
+    // Contact point at the middle of the overlap; arms from each body's CM.
+    const Vec3 arm_i = Vec3{b.oix[k], b.oiy[k], b.oiz[k]} + (ri - 0.5 * overlap) * n;
+    const Vec3 arm_j = Vec3{b.ojx[k], b.ojy[k], b.ojz[k]} - (rj - 0.5 * overlap) * n;
+    const bool visible = (dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
+                         (dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0);
+    const Vec3 wi{b.wix[k], b.wiy[k], b.wiz[k]}, wj{b.wjx[k], b.wjy[k], b.wjz[k]};
+    const Vec3 vc = (Vec3{b.vix[k], b.viy[k], b.viz[k]} + cross(wi, arm_i)) -
+                    (Vec3{b.vjx[k], b.vjy[k], b.vjz[k]} + cross(wj, arm_j));
+    const double m_eff = 1.0 / (b.imi[k] + b.imj[k]);
+    Vec3 spring{b.sx[k], b.sy[k], b.sz[k]};
+    const Vec3 f = select(visible, law.force(overlap, n, vc, m_eff, spring, dt), Vec3{});
+    spring = select(visible, spring, Vec3{});
+    b.sx[k] = spring.x, b.sy[k] = spring.y, b.sz[k] = spring.z;
+    const Vec3 ti = cross(arm_i, f), tj = cross(arm_j, f);
+    b.fx[k] = f.x, b.fy[k] = f.y, b.fz[k] = f.z;
+    b.tix[k] = ti.x, b.tiy[k] = ti.y, b.tiz[k] = ti.z, b.tjx[k] = tj.x, b.tjy[k] = tj.y, b.tjz[k] = tj.z;
+    b.nx[k] = n.x, b.ny[k] = n.y, b.nz[k] = n.z, b.overlap[k] = overlap;
+    b.visible[k] = visible ? 1.0 : 0.0;
+  }
+  for (std::size_t k = 0; k < b.size; ++k) springs[b.pair[k]] = Vec3{b.sx[k], b.sy[k], b.sz[k]};
+}
+
+}  // namespace detail
+}  // namespace sheetflow
