@@ -23,7 +23,7 @@ struct alignas(64) PairBatch {
   // depend on where in a batch it falls (where a thread's part of the list starts), bit for bit.
   static constexpr std::size_t kLanes = 4;
   std::size_t size = 0, rows = 0;
-  std::uint32_t pair[kCapacity], ball_i[kCapacity], ball_j[kCapacity], body_i[kCapacity], body_j[kCapacity];
+  std::uint32_t pair[kCapacity], ball_i[kCapacity], body_i[kCapacity], body_j[kCapacity];
   // Separation j - i (minimum image, m), radii (m), spring history (m).
   double dx[kCapacity], dy[kCapacity], dz[kCapacity], ri[kCapacity], rj[kCapacity];
   double sx[kCapacity], sy[kCapacity], sz[kCapacity];
@@ -77,7 +77,6 @@ inline void gather_touching(const World& w, const std::uint32_t* first, const st
     const std::uint32_t p = b.pair[std::min(k, b.size - 1)], i = first[p], j = second[p];
     const std::uint32_t bi = balls.body[i], bj = balls.body[j];
     b.ball_i[k] = i;
-    b.ball_j[k] = j;
     b.body_i[k] = bi;
     b.body_j[k] = bj;
     const Vec3 d = image(balls.position[j] - balls.position[i]);
