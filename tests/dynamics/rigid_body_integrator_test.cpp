@@ -1,5 +1,6 @@
 // Shows that the velocity-Verlet + NO_SQUISH integrator moves rigid bodies as Newton and Euler say (SPEC §2):
-// the torque-free symmetric top precesses at the closed-form rate, an asymmetric top follows Euler's
+// the torque-free symmetric top follows its closed form (exactly on drift's symmetric-top path, to second
+// order by the general splitting), an asymmetric top follows Euler's
 // equations, energy and angular momentum are conserved, the map is time-reversible and free flight is exact.
 #include "sheetflow/dynamics/rigid_body_integrator.hpp"
 
@@ -63,7 +64,9 @@ struct TopRun {
   double periods = 0.0;
 };
 
-TopRun run_symmetric_top(double dt, int steps) {
+// The top is stepped by the engine (drift's closed-form path for I1 = I2), or, with `splitting`, by the
+// general path's NO_SQUISH splitting alone (torque-free: a step is then one free rotation by dt).
+TopRun run_symmetric_top(double dt, int steps, bool splitting = false) {
   const CompositeShape shape = beach_sand(1.0);  // I'1 = 2.183263, I'3 = 1.715950 at density 1 (SPEC §1 table)
   std::mt19937_64 rng(7);
   const Quat q0 = testing::random_orientation(rng);
@@ -73,27 +76,38 @@ TopRun run_symmetric_top(double dt, int steps) {
   EXPECT_DOUBLE_EQ(inertia.x, inertia.y);
   const double big_omega = omega_body0.z * (inertia.z - inertia.x) / inertia.x;
   const double amplitude = std::hypot(omega_body0.x, omega_body0.y);
-  const double e0 = rotational_energy(s);
-  const Vec3 l0 = world_angular_momentum(s);
+  const Vec3 inv_i = s.world().bodies.inv_inertia[0];
+  Quat q = s.world().bodies.orientation[0];
+  Vec3 l = s.world().bodies.angular_momentum[0];
+  const auto energy = [&] { return 0.5 * dot(l, hadamard(inv_i, l)); };
+  const double e0 = energy();
+  const Vec3 l0 = rotate(q, l);
 
   TopRun r;
   for (int k = 1; k <= steps; ++k) {
-    s.step();
+    if (splitting) {
+      split_free_rotation_step(q, l, inv_i, dt);
+    } else {
+      s.step();
+      q = s.world().bodies.orientation[0];
+      l = s.world().bodies.angular_momentum[0];
+    }
     const double t = k * dt;
-    const Vec3 w = body_omega(s);
+    const Vec3 w = hadamard(inv_i, l);
     const double ex = w.x - amplitude * std::cos(big_omega * t), ey = w.y - amplitude * std::sin(big_omega * t);
     r.max_precession_error = std::max(r.max_precession_error, std::hypot(ex, ey) / amplitude);
     r.max_omega3_error = std::max(r.max_omega3_error, std::abs(w.z - omega_body0.z) / omega_body0.z);
-    r.max_energy_error = std::max(r.max_energy_error, std::abs(rotational_energy(s) - e0) / e0);
-    r.max_momentum_error = std::max(r.max_momentum_error, norm(world_angular_momentum(s) - l0) / norm(l0));
-    r.max_quat_norm_error = std::max(r.max_quat_norm_error, std::abs(norm(s.world().bodies.orientation[0]) - 1.0));
+    r.max_energy_error = std::max(r.max_energy_error, std::abs(energy() - e0) / e0);
+    r.max_momentum_error = std::max(r.max_momentum_error, norm(rotate(q, l) - l0) / norm(l0));
+    r.max_quat_norm_error = std::max(r.max_quat_norm_error, std::abs(norm(q) - 1.0));
   }
   r.periods = std::abs(big_omega) * steps * dt / (2.0 * pi);
   return r;
 }
 
-TEST(TorqueFreeSymmetricTop, BodyFrameOmegaPrecessesAtTheClosedFormRate) {
-  // 1e5 steps of 1 ms: 100 s, 17 precession periods, 80 spin turns at omega3 = 5 rad/s.
+TEST(TorqueFreeSymmetricTop, BodyFrameOmegaPrecessesAtTheClosedFormRateToRoundOff) {
+  // 1e5 steps of 1 ms: 100 s, 17 precession periods, 80 spin turns at omega3 = 5 rad/s. The drift of a
+  // symmetric top is its closed-form flow, so nothing but round-off separates it from the closed form.
   const TopRun r = run_symmetric_top(1.0e-3, 100000);
   std::printf(
       "symmetric top: %.1f precession periods, max |omega_perp - closed form| / A = %.3e, "
@@ -101,27 +115,59 @@ TEST(TorqueFreeSymmetricTop, BodyFrameOmegaPrecessesAtTheClosedFormRate) {
       r.periods, r.max_precession_error, r.max_omega3_error, r.max_energy_error, r.max_momentum_error,
       r.max_quat_norm_error);
   EXPECT_GT(r.periods, 15.0);
-  // Second-order splitting: the phase error is C Omega t (omega dt)^2 = C 2.7e-3 over 107 rad of precession at
-  // omega dt = 5e-3, with C of order 0.1 (2e-4 measured; the order itself is checked below). A wrong
-  // sub-rotation sign or order is off by O(1).
-  EXPECT_LT(r.max_precession_error, 1.0e-3);
-  // omega3 and the energy fluctuate by O((omega dt)^2) = 2.5e-5 at most, without drift.
-  EXPECT_LT(r.max_omega3_error, 2.5e-5);
-  EXPECT_LT(r.max_energy_error, 2.5e-5);
-  // Each sub-rotation is exact: the world-frame angular momentum is conserved to round-off.
+  // A second-order splitting at omega dt = 5e-3 is off by ~2e-4 here (the test below); round-off over 1e5
+  // steps of 107 rad of precession is ~1e-11.
+  EXPECT_LT(r.max_precession_error, 1.0e-9);
+  EXPECT_LT(r.max_omega3_error, 1.0e-12);
+  EXPECT_LT(r.max_energy_error, 1.0e-12);
   EXPECT_LT(r.max_momentum_error, 1.0e-12);
   EXPECT_LT(r.max_quat_norm_error, 1.0e-12);
 }
 
-TEST(TorqueFreeSymmetricTop, PrecessionErrorIsSecondOrderInTheTimeStep) {
-  // Same physical time (20 s) at dt and dt/2: the error must fall by 4 (2nd order), not 2.
-  const TopRun coarse = run_symmetric_top(4.0e-3, 5000);
-  const TopRun fine = run_symmetric_top(2.0e-3, 10000);
+TEST(TorqueFreeSymmetricTop, OrientationFollowsTheClosedFormFlow) {
+  // R(t) = R_L(t) R0 R3(t): a turn about the fixed world L by |L| t / I1 after the start, and a turn about the
+  // body axis by Omega t before it (Goldstein §5.6), here from quaternion products written in the test.
+  const CompositeShape shape = beach_sand(1.0);
+  std::mt19937_64 rng(9);
+  const Quat q0 = testing::random_orientation(rng);
+  const Vec3 omega_body0{0.7, -0.4, 3.0};  // rad/s
+  const double dt = 1.0e-3;
+  Simulation s = make_sim(lone_body_world(shape, q0, rotate(q0, omega_body0)), dt);
+  const Vec3 inertia = shape.inertia_cm(1.0);
+  const Vec3 l_world = rotate(q0, hadamard(inertia, omega_body0));
+  // The body turns about its axis at L3 (1/I3 - 1/I1) = omega3 (I1 - I3) / I1, the opposite of the rate at
+  // which L (and omega) precess about that axis in the body frame.
+  const double spin_rate = omega_body0.z * (inertia.x - inertia.z) / inertia.x;
+  const int steps = 30000;  // 30 s: 3.8 turns about the axis, 26 about L
+  s.run_steps(steps);
+  const double t = steps * dt;
+  const Quat expected =
+      axis_angle(l_world / norm(l_world), norm(l_world) / inertia.x * t) * q0 * axis_angle({0.0, 0.0, 1.0}, spin_rate * t);
+  const Quat& q = s.world().bodies.orientation[0];
+  const double sign = q.w * expected.w >= 0.0 ? 1.0 : -1.0;
+  const double dq = std::hypot(std::hypot(q.w - sign * expected.w, q.x - sign * expected.x),
+                               std::hypot(q.y - sign * expected.y, q.z - sign * expected.z));
+  std::printf("symmetric top after %g s: |q - closed form| = %.2e\n", t, dq);
+  EXPECT_LT(dq, 1.0e-10);
+}
+
+TEST(TorqueFreeSymmetricTop, TheGeneralSplittingPrecessesWithASecondOrderError) {
+  // The general path (any inertia) on the same top: bounded O((omega dt)^2) energy and omega3 errors, and a
+  // phase error that falls by 4 when dt halves over the same 20 s (2nd order), not by 2.
+  const TopRun coarse = run_symmetric_top(4.0e-3, 5000, true);
+  const TopRun fine = run_symmetric_top(2.0e-3, 10000, true);
   const double ratio = coarse.max_precession_error / fine.max_precession_error;
-  std::printf("precession error dt=4ms %.3e, dt=2ms %.3e, ratio %.3f\n", coarse.max_precession_error,
-              fine.max_precession_error, ratio);
+  std::printf("splitting: precession error dt=4ms %.3e, dt=2ms %.3e, ratio %.3f; energy %.1e, omega3 %.1e\n",
+              coarse.max_precession_error, fine.max_precession_error, ratio, fine.max_energy_error,
+              fine.max_omega3_error);
   EXPECT_GT(ratio, 3.5);
   EXPECT_LT(ratio, 4.5);
+  // omega dt = 1e-2: phase error C Omega t (omega dt)^2 with C of order 0.1; a wrong sub-rotation is off by O(1).
+  EXPECT_LT(fine.max_precession_error, 1.0e-3);
+  EXPECT_LT(fine.max_energy_error, 1.0e-4);
+  EXPECT_GT(fine.max_energy_error, 1.0e-9);  // and it is the splitting that ran, not the closed form
+  EXPECT_LT(fine.max_momentum_error, 1.0e-12);
+  EXPECT_LT(fine.max_quat_norm_error, 1.0e-12);
 }
 
 // Reference: Euler's equations I1 w1' = (I2 - I3) w2 w3 (and cyclic) in the body frame, by classical RK4 at a

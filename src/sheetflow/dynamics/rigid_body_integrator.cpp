@@ -131,6 +131,23 @@ inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double
   q = q * Quat{c, L.x * f, L.y * f, L.z * f};
 }
 
+// Symmetric top (I1 = I2, e.g. every composite grain): the free rotor has a closed-form flow (Goldstein,
+// Classical Mechanics, §5.6). The body-frame angular velocity is L_body / I1 + Omega e3 with
+// Omega = L3 (1/I3 - 1/I1), and both parts are constant turns: R(t) = R_L(t) R0 R3(t), R_L a turn about the fixed
+// world L by |L| t / I1 and R3 a turn about the body axis e3 by Omega t. Written in the body frame,
+// q(t) = q0 (turn about L_body0 by |L| t / I1) (turn about e3 by Omega t), and L_body turns about e3 by -Omega t.
+// Exact (no splitting error), so symplectic and time-reversible; two turns instead of the splitting's five.
+inline void symmetric_top_free_rotation(Quat& q, Vec3& L, const Vec3& inv_i, double dt) {
+  double ch, sh;  // half the turn about e3; independent of the turn about L, so both series run side by side
+  small_angle_cos_sin(L.z * (0.5 * (inv_i.z - inv_i.x) * dt), ch, sh);
+  isotropic_free_rotation(q, L, inv_i.x, dt);
+  q = times_axis_turn<2>(q, ch, sh);
+  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
+  const double lx = L.x, ly = L.y;
+  L.x = c * lx + s * ly;
+  L.y = -s * lx + c * ly;
+}
+
 // Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
 // round-off, so one Newton step for 1/|q|, (3 - |q|^2)/2, normalises to O((|q|^2 - 1)^2) without sqrt or division.
 inline void renormalise(Quat& q) {
@@ -139,6 +156,10 @@ inline void renormalise(Quat& q) {
 }
 
 }  // namespace
+
+void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double dt) {
+  split_free_rotation(q, L, inv_inertia, dt);
+}
 
 namespace {
 
@@ -164,8 +185,9 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     const Vec3& inv_i = b.inv_inertia[i];
     Quat q = b.orientation[i];
     Vec3 l = b.angular_momentum[i];
-    if (inv_i.x == inv_i.y && inv_i.y == inv_i.z) {
-      isotropic_free_rotation(q, l, inv_i.x, dt);
+    if (inv_i.x == inv_i.y) {
+      if (inv_i.y == inv_i.z) isotropic_free_rotation(q, l, inv_i.x, dt);
+      else symmetric_top_free_rotation(q, l, inv_i, dt);
       finish(i, x, q, l);
     } else if (waiting == none) {
       waiting = i, waiting_x = x, waiting_q = q, waiting_l = l;

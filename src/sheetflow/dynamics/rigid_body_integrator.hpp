@@ -13,12 +13,18 @@ namespace sheetflow {
 void kick(Bodies& bodies, double h, int threads = 1, bool refresh_angular_velocity = false,
           const BodySplit* split = nullptr);
 
-// Drift by dt: x += v dt (wrapped into the periodic box) and the free rotation of each body by the
-// symmetric splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of Miller et al. (2002, J. Chem. Phys.
-// 116, 8649), each factor an exact rotation about a principal axis, so |q| = 1 and the map is
-// symplectic and time-reversible. Refreshes ball positions and world angular velocities.
+// Drift by dt: x += v dt (wrapped into the periodic box) and the free rotation of each body. A body of any
+// inertia turns by the symmetric splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of Miller et al. (2002,
+// J. Chem. Phys. 116, 8649), each factor an exact rotation about a principal axis, so |q| = 1 and the map is
+// symplectic and time-reversible. Where the inertia allows it exactly the flow is closed-form instead: one turn
+// about L for a sphere (I1 = I2 = I3), a turn about L and one about the axis for a symmetric top (I1 = I2,
+// every composite grain), both exact rotations too. Refreshes ball positions and world angular velocities.
 // Threads as for kick.
 void drift(World& world, double dt, int threads = 1, const BodySplit* split = nullptr);
+
+// The splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of one body's free rotation by dt, whatever its
+// inertia (the general path of drift; exposed for tests).
+void split_free_rotation_step(Quat& q, Vec3& angular_momentum_body, const Vec3& inv_inertia, double dt);
 
 // One free-rotor sub-rotation about principal axis k by tau (exposed for tests).
 void rotate_about_principal_axis(Quat& q, Vec3& angular_momentum_body, const Vec3& inv_inertia, int k, double tau);
