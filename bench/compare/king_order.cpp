@@ -9,6 +9,7 @@
 //       "by_height:2") runs that order and thread count alone (for a profiler).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -87,13 +88,15 @@ int main(int argc, char** argv) {
         if (!only.empty() && only != std::string(sorted ? "by_height:" : "as_saved:") + std::to_string(threads)) continue;
         auto sim = make_simulation(spec, reordered(w, sorted ? by_height : as_saved), nullptr, threads);
         sim->run_steps(200);  // springs and lists settle in
+        const std::uint64_t rebuilds0 = sim->neighbours().rebuild_count();
         const auto t0 = std::chrono::steady_clock::now();
         sim->run_steps(steps);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("order=%s threads=%d wall_s=%.3f steps_per_s=%.0f body_steps_per_s=%.3g contacts=%llu pairs=%zu\n",
+        std::printf("order=%s threads=%d wall_s=%.3f steps_per_s=%.0f body_steps_per_s=%.3g contacts=%llu pairs=%zu rebuilds=%llu\n",
                     sorted ? "by_height" : "as_saved", threads, s, static_cast<double>(steps) / s,
                     static_cast<double>(steps * w.bodies.size()) / s,
-                    static_cast<unsigned long long>(sim->contact_stats().contacts), sim->neighbours().size());
+                    static_cast<unsigned long long>(sim->contact_stats().contacts), sim->neighbours().size(),
+                    static_cast<unsigned long long>(sim->neighbours().rebuild_count() - rebuilds0));
         std::fflush(stdout);
       }
     }

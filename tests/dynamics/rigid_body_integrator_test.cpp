@@ -363,8 +363,8 @@ TEST(RigidBodyIntegrator, SubRotationIsExactAndKeepsTheWorldAngularMomentum) {
 
 
 TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) {
-  // The turn uses a Taylor series below 0.05 rad (two tiers, split at 1e-3) and libm above: every tier,
-  // and both sides of each split, must give the rotation libm gives.
+  // The turn uses a Taylor series below 0.05 rad and libm above: tiny and step-sized angles, and both sides
+  // of the split, must give the rotation libm gives.
   const Vec3 inv_inertia{1.0, 0.5, 0.25};
   for (const double half_angle : {1e-9, 3e-6, 9.9e-4, 1.01e-3, 0.02, 0.0499, 0.0501, 0.3}) {
     for (int k = 0; k < 3; ++k) {
@@ -386,6 +386,24 @@ TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) 
       EXPECT_NEAR(l[i], li, 1e-15) << half_angle;
       EXPECT_NEAR(l[j], lj, 1e-15) << half_angle;
     }
+  }
+}
+
+TEST(RigidBodyIntegrator, OneStepOfAFreeSphereTurnsItAsLibmDoesOnBothSidesOfTheSeriesLimit) {
+  // A sphere's turn by |omega| dt comes from series in (|omega| dt / 2)^2 below a half-angle of 0.05 rad and from
+  // a square root and libm above.
+  const Quat q0 = normalized(Quat{0.7, -0.2, 0.5, 0.1});
+  const Vec3 omega{0.3, -0.12, 0.45};  // rad/s, world frame
+  for (const double half_angle : {1e-9, 3e-6, 9.9e-4, 1.01e-3, 0.02, 0.0499, 0.0501, 0.3}) {
+    const double dt = 2.0 * half_angle / norm(omega);
+    Simulation s = make_sim(lone_body_world(CompositeShape::sphere(1.0), q0, omega), dt);
+    s.step();
+    const Quat expected = axis_angle(omega / norm(omega), 2.0 * half_angle) * q0;
+    const Quat& q = s.world().bodies.orientation[0];
+    EXPECT_NEAR(q.w, expected.w, 1e-15) << half_angle;
+    EXPECT_NEAR(q.x, expected.x, 1e-15) << half_angle;
+    EXPECT_NEAR(q.y, expected.y, 1e-15) << half_angle;
+    EXPECT_NEAR(q.z, expected.z, 1e-15) << half_angle;
   }
 }
 

@@ -3,6 +3,7 @@
 // state, so a run repeats bit for bit and a restored checkpoint cuts the same way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -53,6 +54,39 @@ TEST(WorkSplit, EachThreadIntegratesAsManyMobileBodiesWhenTheFixedOnesComeFirst)
   const ThreadPart of_three{2, 3};
   EXPECT_EQ(split.begin(of_three, n), of_three.begin(n));
   EXPECT_EQ(split.end(of_three, n), n);
+}
+
+TEST(WorkSplit, EachThreadChecksAndLoadsTheBallsOfItsOwnBodies) {
+  // Fixed spheres, then composites (two balls each): each part's balls are exactly its bodies' balls, so the
+  // per-ball passes of the step touch the state its thread integrates.
+  World w = fixed_then_mobile(10, 0, 0.1 * r);
+  w.box.hi = {40.0 * r, 40.0 * r, 40.0 * r};
+  for (int k = 0; k < 20; ++k) {
+    BodyInit init;
+    init.position = {(2.0 * k + 1.0) * r, 20.0 * r, 20.0 * r};
+    add_body(w, testing::beach_sand(r), 2650.0, init);
+  }
+  BodySplit split;
+  split.plan(w.bodies, 2);
+  const std::size_t n = w.bodies.size(), nb = w.balls.size();
+  ASSERT_EQ(nb, 10u + 2u * 20u);
+  for (const ThreadPart me : {ThreadPart{0, 2}, ThreadPart{1, 2}}) {
+    const std::size_t b0 = split.begin(me, n), b1 = split.end(me, n);
+    std::size_t expected_begin = nb, expected_end = 0;
+    for (std::size_t i = b0; i < b1; ++i) {
+      expected_begin = std::min<std::size_t>(expected_begin, w.bodies.first_ball[i]);
+      expected_end = std::max<std::size_t>(expected_end, w.bodies.first_ball[i] + w.bodies.ball_count[i]);
+    }
+    EXPECT_EQ(split.ball_begin(me, nb), expected_begin);
+    EXPECT_EQ(split.ball_end(me, nb), expected_end);
+  }
+  EXPECT_EQ(split.ball_begin(ThreadPart{0, 2}, nb), 0u);
+  EXPECT_EQ(split.ball_end(ThreadPart{1, 2}, nb), nb);
+  // Fixed spheres first: the first part holds 10 + 10 bodies, 10 + 20 balls.
+  EXPECT_EQ(split.ball_end(ThreadPart{0, 2}, nb), 30u);
+  // Another team or ball count: an even cut, in range.
+  EXPECT_EQ(split.ball_end(ThreadPart{2, 3}, nb), nb);
+  EXPECT_EQ(split.ball_end(ThreadPart{0, 2}, nb + 1), (nb + 1) / 2);
 }
 
 TEST(WorkSplit, PairsAreCutSoThatTouchingPairsWeighTenTimesTheOthers) {

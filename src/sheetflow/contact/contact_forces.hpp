@@ -9,6 +9,7 @@
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
 #include "sheetflow/contact/pair_batch.hpp"
+#include "sheetflow/parallel/body_split.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world.hpp"
 
@@ -201,7 +202,7 @@ void accumulate_walls(World& w, WallHistory& wall_history, const Law& law, const
 template <bool Rolling = false, class Law>
 ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
                                 const ContactOptions& opt, double dt, ContactScratch* scratch = nullptr,
-                                int threads = 1) {
+                                int threads = 1, const BodySplit* split = nullptr) {
   auto& bodies = w.bodies;
   const std::size_t pairs = list.size();
   const auto nb = static_cast<std::uint32_t>(w.balls.size());
@@ -234,12 +235,15 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     const bool as_planned = used == t_count;
     detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
                                       as_planned ? cuts[t + 1] : me.end(pairs), f.data(), tq.data(), mine);
-    detail::accumulate_walls<Rolling>(w, wall_history, law, opt, dt, static_cast<std::uint32_t>(me.begin(nb)),
-                                      static_cast<std::uint32_t>(me.end(nb)), f.data(), tq.data(), mine);
+    detail::accumulate_walls<Rolling>(w, wall_history, law, opt, dt,
+                                      static_cast<std::uint32_t>(ball_part_begin(split, me, nb)),
+                                      static_cast<std::uint32_t>(ball_part_end(split, me, nb)), f.data(), tq.data(),
+                                      mine);
     s.stats[t] = mine;
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    // Each thread sums the bodies of its part of the step's cut, which it integrates next.
+    const std::size_t i1 = part_end(split, me, n);
+    for (std::size_t i = part_begin(split, me, n); i < i1; ++i) {
       for (std::size_t k = 0; k < used; ++k) {
         bodies.force[i] += s.force[k][i];
         bodies.torque[i] += s.torque[k][i];

@@ -17,20 +17,25 @@ void NeighbourList::configure(const World& w, double skin, double max_radius) {
   position_at_build_.clear();
 }
 
-bool NeighbourList::needs_rebuild(const World& w, int threads) const {
+bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* split) const {
   const auto& p = w.balls.position;
   if (position_at_build_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   const PeriodicImage image = w.box.image();
-  const auto n = static_cast<std::ptrdiff_t>(p.size());
+  const std::size_t n = p.size();
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(threads) if (threads > 1)
-  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(image(p[i] - position_at_build_[i])) > limit2;
+#pragma omp parallel reduction(|| : moved) num_threads(threads) if (threads > 1)
+  {
+    const ThreadPart me = this_thread_part();
+    const std::size_t end = ball_part_end(split, me, n);
+    for (std::size_t i = ball_part_begin(split, me, n); i < end; ++i)
+      moved = moved || norm2(image(p[i] - position_at_build_[i])) > limit2;
+  }
   return moved;
 }
 
-bool NeighbourList::update(const World& w, int threads) {
-  if (!needs_rebuild(w, threads)) return false;
+bool NeighbourList::update(const World& w, int threads, const BodySplit* split) {
+  if (!needs_rebuild(w, threads, split)) return false;
   rebuild(w);
   return true;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sheetflow/contact/cell_list.hpp"
+#include "sheetflow/parallel/body_split.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -16,8 +17,9 @@ class NeighbourList {
  public:
   // skin (m) > 0; max_radius: largest ball radius (m).
   void configure(const World& world, double skin, double max_radius);
-  // Rebuilds if needed; returns true if it did. threads: OpenMP threads of the skin check.
-  bool update(const World& world, int threads = 1);
+  // Rebuilds if needed; returns true if it did. threads: OpenMP threads of the skin check, each over the balls
+  // of its part of `split` if given (else an even cut).
+  bool update(const World& world, int threads = 1, const BodySplit* split = nullptr);
   void rebuild(const World& world);
 
   std::size_t size() const { return a_.size(); }
@@ -44,7 +46,7 @@ class NeighbourList {
   double skin() const { return skin_; }
 
  private:
-  bool needs_rebuild(const World& world, int threads) const;
+  bool needs_rebuild(const World& world, int threads, const BodySplit* split) const;
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
   CellList cells_;

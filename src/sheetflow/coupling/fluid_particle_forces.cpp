@@ -39,17 +39,12 @@ void FluidCoupling::attach(World& w) {
   }
 }
 
-void FluidCoupling::exchange(World& w, double t, double dt, int threads) {
+void FluidCoupling::exchange(World& w, double t, double dt, int threads, const BodySplit* split) {
   Bodies& b = w.bodies;
   if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::exchange before attach");
   const std::size_t n = column_.slabs();
   const double dz = column_.dz();
-  slab_concentration(w, dz, s_.rule, raw_c_);
   auto c = column_.concentration();
-  for (std::size_t k = 0; k < n; ++k) {
-    c[k] = std::min(raw_c_[k], s_.concentration_cap);
-    correction_[k] = concentration_correction(c[k]);
-  }
 
   const double rho = column_.settings().density_kg_per_m3;
   const double nu = column_.settings().kinematic_viscosity_m2_per_s;
@@ -61,6 +56,7 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads) {
   // Each thread sums its contiguous part of the bodies into its own slab sums; the parts are then added in
   // thread order, so a run repeats bit for bit for a given thread count (one thread: the plain sum).
   const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+  part_c_.assign(parts * n, 0.0);
   part_source_.assign(parts * n, 0.0);
   part_inertia_.assign(parts * n, 0.0);
   part_drag_.assign(parts * n, 0.0);
@@ -125,7 +121,18 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads) {
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const ThreadPart me = this_thread_part();
-    const std::size_t i0 = me.begin(b.size()), i1 = me.end(b.size()), off = me.index * n;
+    const std::size_t i0 = part_begin(split, me, b.size()), i1 = part_end(split, me, b.size()), off = me.index * n;
+    // The slab concentrations (and c*), summed over the parts in thread order.
+    add_slab_concentration(w, dz, s_.rule, i0, i1, std::span<double>(part_c_.data() + off, n));
+#pragma omp barrier
+#pragma omp single
+    {
+      sum_parts(raw_c_, part_c_);
+      for (std::size_t k = 0; k < n; ++k) {
+        c[k] = std::min(raw_c_[k], s_.concentration_cap);
+        correction_[k] = concentration_correction(c[k]);
+      }
+    }
     first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off);
 #pragma omp barrier
 #pragma omp single

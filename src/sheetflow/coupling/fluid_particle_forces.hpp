@@ -7,6 +7,7 @@
 #include "sheetflow/coupling/slab_concentration.hpp"
 #include "sheetflow/fluid/fluid_column.hpp"
 #include "sheetflow/fluid/free_stream.hpp"
+#include "sheetflow/parallel/body_split.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -34,9 +35,9 @@ class FluidCoupling {
   // unstable), and the grains then feel the new u_k and ∂u_k/∂t: what they gain the fluid loses, exactly.
   // G is the mean of dU∞/dt over (t_s − dt_s, t_s], so that a frictionless fluid follows U∞ exactly. With
   // dt_s = 0 (forces re-evaluated without a step) the fluid stays as it is. Fixed bodies take no force but
-  // drag the fluid as obstacles. threads: OpenMP threads over the bodies (the same contiguous parts as the
-  // integrator's).
-  void exchange(World& w, double t_s, double dt_s, int threads = 1);
+  // drag the fluid as obstacles. threads: OpenMP threads over the bodies, in the parts of `split` (the
+  // integrator's) if given, else an even cut.
+  void exchange(World& w, double t_s, double dt_s, int threads = 1, const BodySplit* split = nullptr);
 
   // Still water until t_s, then the free stream from its own t = 0 (a bed settles before the wave).
   void start_forcing_at(double t_s) { free_stream_ = free_stream_.starting_at(t_s); }
@@ -61,9 +62,9 @@ class FluidCoupling {
   std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
   double fixed_force_x_ = 0.0;
   double pressure_gradient_ = 0.0;  // G of the last exchange, m/s^2
-  // Per-thread slab sums of pass 1 ([thread][slab]), fluid force on fixed bodies and first body with a
+  // Per-thread slab sums of the concentration and of pass 1 ([thread][slab]), fluid force on fixed bodies and first body with a
   // non-finite force of pass 2 ([thread]); kept between exchanges.
-  std::vector<double> part_source_, part_inertia_, part_drag_, part_fixed_x_;
+  std::vector<double> part_c_, part_source_, part_inertia_, part_drag_, part_fixed_x_;
   std::vector<std::size_t> bad_body_;
 };
 

@@ -25,10 +25,15 @@ double sphere_volume_below(double zc, double r, double z) {
 
 void slab_concentration(const World& w, double dz, ConcentrationRule rule, std::span<double> c) {
   std::fill(c.begin(), c.end(), 0.0);
+  add_slab_concentration(w, dz, rule, 0, w.bodies.size(), c);
+}
+
+void add_slab_concentration(const World& w, double dz, ConcentrationRule rule, std::size_t begin, std::size_t end,
+                            std::span<double> c) {
   const std::size_t n = c.size();
   const double cell = w.box.plan_area() * dz;
   const Bodies& b = w.bodies;
-  for (std::size_t i = 0; i < b.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     // Grains above the column are not in it (docs/MODEL.md: they settle in unmodelled water).
     if (rule == ConcentrationRule::centre_of_mass) {
       if (b.position[i].z < static_cast<double>(n) * dz) c[slab_of(b.position[i].z, dz, n)] += b.volume[i] / cell;

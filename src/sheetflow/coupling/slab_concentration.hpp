@@ -22,4 +22,8 @@ std::size_t slab_of(double z_m, double dz_m, std::size_t slabs);
 // thus counted once in total). Writes one value per slab into c.
 void slab_concentration(const World& w, double dz_m, ConcentrationRule rule, std::span<double> c);
 
+// Adds the contributions of bodies [begin, end) to c (not cleared first): one thread's part of the sum.
+void add_slab_concentration(const World& w, double dz_m, ConcentrationRule rule, std::size_t begin, std::size_t end,
+                            std::span<double> c);
+
 }  // namespace sheetflow

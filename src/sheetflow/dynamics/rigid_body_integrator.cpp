@@ -34,17 +34,16 @@ void kick(Bodies& b, double h, int threads, bool refresh_angular_velocity, const
 namespace {
 
 // cos and sin of x. A DEM step turns a body by |x| << 0.05 rad; there a Taylor series is exact to round-off and
-// far cheaper than libm's sincos (the fallback above). Below 1e-3 the series to x^5 (sin) and x^6 (cos) drops
-// terms of relative size x^6/7! < 2e-22; below 0.05 the series to x^7 and x^8 drops x^8/9! < 1.1e-16.
-// Reciprocals are constants: a division by a literal is not turned into a product by the compiler.
+// far cheaper than libm's sincos (the fallback): the series to x^7 (sin) and x^8 (cos) drops terms of relative
+// size x^8/9! < 1.1e-16. One tier for every angle below 0.05, not a shorter series for the smallest: the angles
+// of grains in a moving sheet straddle any such split at random, and the mispredicted branch cost more than the
+// terms it saved (docs/PERFORMANCE.md, session 11). Reciprocals are constants: a division by a literal is not
+// turned into a product by the compiler.
 inline void small_angle_cos_sin(double x, double& c, double& s) {
   constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
   constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
   const double x2 = x * x;
-  if (std::abs(x) < 1e-3) {
-    s = x * (1.0 - x2 * i6 * (1.0 - x2 * i20));
-    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30));
-  } else if (std::abs(x) < 0.05) {
+  if (std::abs(x) < 0.05) [[likely]] {
     s = x * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
     c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
   } else {
@@ -113,15 +112,17 @@ inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Ve
 
 // Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in the body
 // frame as well, so L_body is unchanged; no splitting is needed. The turn by x = a |L| (a = dt / 2I) needs
-// cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2: no square root on the common path.
+// cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of small_angle_cos_sin):
+// no square root below |x| = 0.05.
 inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
   const double a = 0.5 * inv_i * dt;
   const double x2 = a * a * norm2(L);
   double c, f;
-  if (x2 < 1e-6) {  // |x| < 1e-3: the terms dropped are below 2e-22 relative, as in small_angle_cos_sin
-    constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i12 = 1.0 / 12.0, i30 = 1.0 / 30.0;
-    f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20));
-    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30));
+  if (x2 < 0.0025) [[likely]] {
+    constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
+    constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+    f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
   } else {
     const double l = std::sqrt(norm2(L));
     double s;

@@ -37,13 +37,13 @@ void Simulation::compute_forces(double step_dt, double t) {
       [&](const auto& law) {
         if (rolling_)
           return add_contact_forces<true>(world_, list_, wall_history_, law, options_.contact, step_dt,
-                                          &contact_scratch_, options_.threads);
+                                          &contact_scratch_, options_.threads, &body_split_);
         return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt, &contact_scratch_,
-                                  options_.threads);
+                                  options_.threads, &body_split_);
       },
       law_);
   // Last: the fluid's reaction needs each body's other forces; the fluid advances here in a step.
-  if (fluid_) fluid_->exchange(world_, t, step_dt, options_.threads);
+  if (fluid_) fluid_->exchange(world_, t, step_dt, options_.threads, &body_split_);
 }
 
 void Simulation::refresh_forces() {
@@ -61,7 +61,7 @@ void Simulation::step() {
   // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).
   kick(world_.bodies, 0.5 * dt, threads, false, &body_split_);
   drift(world_, dt, threads, &body_split_);
-  if (has_balls()) list_.update(world_, threads);
+  if (has_balls()) list_.update(world_, threads, &body_split_);
   compute_forces(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true, &body_split_);
   world_.time += dt;
