@@ -90,6 +90,17 @@ TEST(NeighbourList, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
     const auto expected = brute_force_pairs(w, skin);
     EXPECT_EQ(list_pairs(list), expected) << "seed " << seed;
     expect_well_formed(w, list);
+    // Searched by 2 and 3 threads (even cuts, and the cut of a body split): the same list.
+    for (const int threads : {2, 3}) {
+      NeighbourList threaded;
+      threaded.configure(w, skin, r);
+      threaded.rebuild(w, threads);
+      EXPECT_EQ(list_pairs(threaded), expected) << "seed " << seed << ", " << threads << " threads";
+      BodySplit split;
+      split.plan(w.bodies, static_cast<std::size_t>(threads));
+      threaded.rebuild(w, threads, &split);
+      EXPECT_EQ(list_pairs(threaded), expected) << "seed " << seed << ", " << threads << " threads, body split";
+    }
     total_pairs += expected.size();
     for (const auto& p : expected) {  // pairs that only exist through the minimum image
       if (norm(w.balls.position[p.b] - w.balls.position[p.a]) > w.balls.radius[p.a] + w.balls.radius[p.b] + skin)

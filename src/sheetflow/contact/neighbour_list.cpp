@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "sheetflow/parallel/thread_part.hpp"
+
 namespace sheetflow {
 
 void NeighbourList::configure(const World& w, double skin, double max_radius) {
@@ -36,26 +38,24 @@ bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* 
 
 bool NeighbourList::update(const World& w, int threads, const BodySplit* split) {
   if (!needs_rebuild(w, threads, split)) return false;
-  rebuild(w);
+  rebuild(w, threads, split);
   return true;
 }
 
-void NeighbourList::rebuild(const World& w) {
+void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i1, std::vector<std::uint32_t>& out_a,
+                               std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const {
   const auto& balls = w.balls;
   const auto& pos = balls.position;
-  const std::size_t n = balls.size();
-  cells_.bin(w.box, pos);
-  new_a_.clear();
-  new_b_.clear();
-
   const auto& items = cells_.items();
   const PeriodicImage image = w.box.image();
-  for (std::uint32_t i = 0; i < n; ++i) {
+  out_a.clear();
+  out_b.clear();
+  for (std::uint32_t i = i0; i < i1; ++i) {
     const std::uint32_t body_i = balls.body[i];
     const bool frozen_i = w.bodies.frozen(body_i);
     int cx, cy, cz;
     cells_.coords(cells_.cell_of(w.box, pos[i]), cx, cy, cz);
-    candidates_.clear();
+    candidates.clear();
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
       if (z < 0 || z >= cells_.nz()) continue;
@@ -70,16 +70,47 @@ void NeighbourList::rebuild(const World& w) {
             const std::uint32_t body_j = balls.body[j];
             if (body_j == body_i || (frozen_i && w.bodies.frozen(body_j))) continue;
             const double cut = balls.radius[i] + balls.radius[j] + skin_;
-            if (norm2(image(pos[j] - pos[i])) < cut * cut) candidates_.push_back(j);
+            if (norm2(image(pos[j] - pos[i])) < cut * cut) candidates.push_back(j);
           }
         }
       }
     }
-    std::sort(candidates_.begin(), candidates_.end());
-    for (const std::uint32_t j : candidates_) {
-      new_a_.push_back(i);
-      new_b_.push_back(j);
+    std::sort(candidates.begin(), candidates.end());
+    for (const std::uint32_t j : candidates) {
+      out_a.push_back(i);
+      out_b.push_back(j);
     }
+  }
+}
+
+void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split) {
+  const auto& pos = w.balls.position;
+  const std::size_t n = w.balls.size();
+  cells_.bin(w.box, pos);
+  // Each thread searches the pairs of its part of the first balls; the parts, concatenated in thread order,
+  // are the one-thread list exactly (sorted by (a, b)), whatever the thread count.
+  const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+  if (part_a_.size() < parts) {
+    part_a_.resize(parts);
+    part_b_.resize(parts);
+    part_candidates_.resize(parts);
+  }
+  for (std::size_t t = 0; t < parts; ++t) {  // a smaller team than asked leaves some parts unused: empty
+    part_a_[t].clear();
+    part_b_[t].clear();
+  }
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const ThreadPart me = this_thread_part();
+    find_pairs(w, static_cast<std::uint32_t>(ball_part_begin(split, me, n)),
+               static_cast<std::uint32_t>(ball_part_end(split, me, n)), part_a_[me.index], part_b_[me.index],
+               part_candidates_[me.index]);
+  }
+  new_a_.clear();
+  new_b_.clear();
+  for (std::size_t t = 0; t < parts; ++t) {
+    new_a_.insert(new_a_.end(), part_a_[t].begin(), part_a_[t].end());
+    new_b_.insert(new_b_.end(), part_b_[t].begin(), part_b_[t].end());
   }
 
   // Merge: both lists are sorted by (a, b); pairs present in both keep their spring.

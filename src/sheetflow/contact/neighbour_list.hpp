@@ -20,7 +20,10 @@ class NeighbourList {
   // Rebuilds if needed; returns true if it did. threads: OpenMP threads of the skin check, each over the balls
   // of its part of `split` if given (else an even cut).
   bool update(const World& world, int threads = 1, const BodySplit* split = nullptr);
-  void rebuild(const World& world);
+  // Builds the list from scratch, keeping the springs of pairs that stay. threads: OpenMP threads of the pair
+  // search, each over the balls of its part of `split` if given (else an even cut); the list is the same
+  // for any thread count.
+  void rebuild(const World& world, int threads = 1, const BodySplit* split = nullptr);
 
   std::size_t size() const { return a_.size(); }
   const std::vector<std::uint32_t>& first() const { return a_; }
@@ -47,6 +50,9 @@ class NeighbourList {
 
  private:
   bool needs_rebuild(const World& world, int threads, const BodySplit* split) const;
+  // The pairs (i, j), i in [i0, i1), of the binned balls, sorted by (i, j), into out_a and out_b.
+  void find_pairs(const World& world, std::uint32_t i0, std::uint32_t i1, std::vector<std::uint32_t>& out_a,
+                  std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const;
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
   CellList cells_;
@@ -57,7 +63,8 @@ class NeighbourList {
   std::vector<Vec3> rolling_;
   std::vector<Vec3> position_at_build_;
   // Scratch, kept to avoid allocation on rebuild.
-  std::vector<std::uint32_t> new_a_, new_b_, candidates_;
+  std::vector<std::uint32_t> new_a_, new_b_;
+  std::vector<std::vector<std::uint32_t>> part_a_, part_b_, part_candidates_;  // [thread]
   std::vector<Vec3> new_spring_, new_rolling_;
   std::uint64_t rebuilds_ = 0;
   std::vector<std::size_t> cuts_;  // cache of balanced_cuts; cleared by a rebuild or a restore
