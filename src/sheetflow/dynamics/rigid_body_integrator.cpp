@@ -164,44 +164,131 @@ void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double 
 
 namespace {
 
-// The drift of bodies [begin, end). Each body's new state is computed in locals and its derived state from
-// them: reading back what was just stored, in other widths, stalls the store-to-load forwarding.
+// A batch of symmetric tops (spheres included: I3 = I1 makes the turn about the axis the identity, exactly) as
+// rows of plain arrays, so that their closed-form turns run several bodies per instruction (SIMD): the same
+// arithmetic as symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
+// Rows are filled up to a multiple of kLanes (the last body repeated), so that every body goes through the
+// vector body of the loop and none through a scalar remainder, which could round differently: a body's turn
+// then does not depend on where a batch or a thread's part starts. A body whose angles leave the series'
+// range (`small` = 0) is turned again by the scalar path.
+struct TopRows {
+  static constexpr std::size_t kCapacity = 32, kLanes = 4;
+  std::size_t size = 0;
+  std::uint32_t body[kCapacity];
+  double qw[kCapacity], qx[kCapacity], qy[kCapacity], qz[kCapacity];
+  double lx[kCapacity], ly[kCapacity], lz[kCapacity];
+  double ia[kCapacity], ic[kCapacity];  // 1/I1 (= 1/I2) and 1/I3, 1/(kg m^2)
+  // Results: the world angular velocity (rad/s), the world direction of the body axis, series in range.
+  double wx[kCapacity], wy[kCapacity], wz[kCapacity], ax[kCapacity], ay[kCapacity], az[kCapacity];
+  double small[kCapacity];
+};
+
+void turn_tops(TopRows& r, double dt) {
+  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
+  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+  const std::size_t rows = (r.size + TopRows::kLanes - 1) / TopRows::kLanes * TopRows::kLanes;
+  for (std::size_t k = r.size; k < rows; ++k) {  // padding: copies of the last body, never stored
+    r.qw[k] = r.qw[r.size - 1], r.qx[k] = r.qx[r.size - 1], r.qy[k] = r.qy[r.size - 1], r.qz[k] = r.qz[r.size - 1];
+    r.lx[k] = r.lx[r.size - 1], r.ly[k] = r.ly[r.size - 1], r.lz[k] = r.lz[r.size - 1];
+    r.ia[k] = r.ia[r.size - 1], r.ic[k] = r.ic[r.size - 1];
+  }
+  for (std::size_t k = 0; k < rows; ++k) {
+    const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k], ia = r.ia[k], ic = r.ic[k];
+    // Turn about L_body by |L| dt / I1: half-angle x, x^2 = a^2 |L|^2 (isotropic_free_rotation).
+    const double a = 0.5 * ia * dt;
+    const double x2 = a * a * (lx * lx + ly * ly + lz * lz);
+    const double f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
+    const double c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
+    // Turn about e3 by Omega dt, half-angle h (small_angle_cos_sin).
+    const double h = lz * (0.5 * (ic - ia) * dt);
+    const double h2 = h * h;
+    const double sh = h * (1.0 - h2 * i6 * (1.0 - h2 * i20 * (1.0 - h2 * i42)));
+    const double ch = 1.0 - 0.5 * h2 * (1.0 - h2 * i12 * (1.0 - h2 * i30 * (1.0 - h2 * i56)));
+    r.small[k] = (x2 < 0.0025) & (h2 < 0.0025) ? 1.0 : 0.0;
+    const Quat q1 = Quat{r.qw[k], r.qx[k], r.qy[k], r.qz[k]} * Quat{c, lx * f, ly * f, lz * f};
+    Quat q = times_axis_turn<2>(q1, ch, sh);
+    const double c3 = ch * ch - sh * sh, s3 = 2.0 * sh * ch;
+    const Vec3 l{c3 * lx + s3 * ly, -s3 * lx + c3 * ly, lz};
+    renormalise(q);
+    const Vec3 w = rotate(q, Vec3{ia * l.x, ia * l.y, ic * l.z});
+    r.qw[k] = q.w, r.qx[k] = q.x, r.qy[k] = q.y, r.qz[k] = q.z;
+    r.lx[k] = l.x, r.ly[k] = l.y, r.lz[k] = l.z;
+    r.wx[k] = w.x, r.wy[k] = w.y, r.wz[k] = w.z;
+    r.ax[k] = 2.0 * (q.x * q.z + q.w * q.y), r.ay[k] = 2.0 * (q.y * q.z - q.w * q.x);
+    r.az[k] = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
+  }
+}
+
+// The drift of bodies [begin, end). Positions are drifted at once; symmetric tops are turned a batch at a
+// time (turn_tops), other bodies two at a time by the splitting. Each body's derived state is computed from
+// its new state in registers: reading back what was just stored, in other widths, stalls the store-to-load
+// forwarding.
 void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
-  Vec3 waiting_x;
   Quat waiting_q;
   Vec3 waiting_l;
-  const auto finish = [&](std::size_t k, const Vec3& x, Quat q, const Vec3& l) {
+  const auto finish = [&](std::size_t k, Quat q, const Vec3& l) {
     renormalise(q);
-    b.position[k] = x;
     b.orientation[k] = q;
     b.angular_momentum[k] = l;
-    set_derived_state(w, k, x, q, l);
+    set_derived_state(w, k, b.position[k], q, l);
+  };
+  TopRows tops;
+  const auto flush_tops = [&] {
+    if (tops.size == 0) return;
+    turn_tops(tops, dt);
+    for (std::size_t k = 0; k < tops.size; ++k) {
+      const std::uint32_t i = tops.body[k];
+      if (tops.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
+        Quat q = b.orientation[i];
+        Vec3 l = b.angular_momentum[i];
+        if (b.inv_inertia[i].y == b.inv_inertia[i].z) isotropic_free_rotation(q, l, b.inv_inertia[i].x, dt);
+        else symmetric_top_free_rotation(q, l, b.inv_inertia[i], dt);
+        finish(i, q, l);
+        continue;
+      }
+      const Quat q{tops.qw[k], tops.qx[k], tops.qy[k], tops.qz[k]};
+      b.orientation[i] = q;
+      b.angular_momentum[i] = {tops.lx[k], tops.ly[k], tops.lz[k]};
+      b.angular_velocity[i] = {tops.wx[k], tops.wy[k], tops.wz[k]};
+      const Vec3 axis{tops.ax[k], tops.ay[k], tops.az[k]};
+      b.axis[i] = axis;
+      place_balls(w, i, b.position[i], q, axis);
+    }
+    tops.size = 0;
   };
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
-    const Vec3 x = w.box.wrap(b.position[i] + b.velocity[i] * dt);
+    b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
+    if (inv_i.x == inv_i.y) {
+      const std::size_t k = tops.size++;
+      const Quat& q = b.orientation[i];
+      const Vec3& l = b.angular_momentum[i];
+      tops.body[k] = static_cast<std::uint32_t>(i);
+      tops.qw[k] = q.w, tops.qx[k] = q.x, tops.qy[k] = q.y, tops.qz[k] = q.z;
+      tops.lx[k] = l.x, tops.ly[k] = l.y, tops.lz[k] = l.z;
+      tops.ia[k] = inv_i.x, tops.ic[k] = inv_i.z;
+      if (tops.size == TopRows::kCapacity) flush_tops();
+      continue;
+    }
     Quat q = b.orientation[i];
     Vec3 l = b.angular_momentum[i];
-    if (inv_i.x == inv_i.y) {
-      if (inv_i.y == inv_i.z) isotropic_free_rotation(q, l, inv_i.x, dt);
-      else symmetric_top_free_rotation(q, l, inv_i, dt);
-      finish(i, x, q, l);
-    } else if (waiting == none) {
-      waiting = i, waiting_x = x, waiting_q = q, waiting_l = l;
+    if (waiting == none) {
+      waiting = i, waiting_q = q, waiting_l = l;
     } else {
       split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], q, l, inv_i, dt);
-      finish(waiting, waiting_x, waiting_q, waiting_l);
-      finish(i, x, q, l);
+      finish(waiting, waiting_q, waiting_l);
+      finish(i, q, l);
       waiting = none;
     }
   }
+  flush_tops();
   if (waiting != none) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
-    finish(waiting, waiting_x, waiting_q, waiting_l);
+    finish(waiting, waiting_q, waiting_l);
   }
 }
 

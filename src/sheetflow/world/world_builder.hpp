@@ -24,20 +24,27 @@ std::uint32_t add_body(World& world, const CompositeShape& shape, double density
 void update_derived_state(World& world);
 void update_derived_state(World& world, std::size_t body);
 
-// The same for one body whose new centre x, orientation q and body-frame angular momentum L (just computed,
-// still in registers) are given: the integrator's drift calls this rather than reading back what it stored.
-inline void set_derived_state(World& w, std::size_t i, const Vec3& x, const Quat& q, const Vec3& L) {
-  auto& b = w.bodies;
-  b.angular_velocity[i] = rotate(q, hadamard(b.inv_inertia[i], L));
-  // R(q) e_z, the third column of the rotation matrix, written out.
-  const Vec3 axis{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
-  b.axis[i] = axis;
+// The world centres of body i's balls at position x, orientation q (with axis = R(q) e_z).
+inline void place_balls(World& w, std::size_t i, const Vec3& x, const Quat& q, const Vec3& axis) {
+  const auto& b = w.bodies;
   const std::uint32_t end = b.first_ball[i] + b.ball_count[i];
   for (std::uint32_t k = b.first_ball[i]; k < end; ++k) {
     // The balls of a composite sit on its symmetry axis (a sphere's at its centre): no full rotation needed.
     const Vec3& o = w.balls.offset[k];
     w.balls.position[k] = x + (o.x == 0.0 && o.y == 0.0 ? o.z * axis : rotate(q, o));
   }
+}
+
+// update_derived_state for one body whose new centre x, orientation q and body-frame angular momentum L (just
+// computed, still in registers) are given: the integrator's drift calls this rather than reading back what it
+// stored.
+inline void set_derived_state(World& w, std::size_t i, const Vec3& x, const Quat& q, const Vec3& L) {
+  auto& b = w.bodies;
+  b.angular_velocity[i] = rotate(q, hadamard(b.inv_inertia[i], L));
+  // R(q) e_z, the third column of the rotation matrix, written out.
+  const Vec3 axis{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
+  b.axis[i] = axis;
+  place_balls(w, i, x, q, axis);
 }
 
 }  // namespace sheetflow
