@@ -131,24 +131,26 @@ TEST(TorqueFreeSymmetricTop, OrientationFollowsTheClosedFormFlow) {
   std::mt19937_64 rng(9);
   const Quat q0 = testing::random_orientation(rng);
   const Vec3 omega_body0{0.7, -0.4, 3.0};  // rad/s
-  const double dt = 1.0e-3;
-  Simulation s = make_sim(lone_body_world(shape, q0, rotate(q0, omega_body0)), dt);
-  const Vec3 inertia = shape.inertia_cm(1.0);
-  const Vec3 l_world = rotate(q0, hadamard(inertia, omega_body0));
-  // The body turns about its axis at L3 (1/I3 - 1/I1) = omega3 (I1 - I3) / I1, the opposite of the rate at
-  // which L (and omega) precess about that axis in the body frame.
-  const double spin_rate = omega_body0.z * (inertia.x - inertia.z) / inertia.x;
-  const int steps = 30000;  // 30 s: 3.8 turns about the axis, 26 about L
-  s.run_steps(steps);
-  const double t = steps * dt;
-  const Quat expected =
-      axis_angle(l_world / norm(l_world), norm(l_world) / inertia.x * t) * q0 * axis_angle({0.0, 0.0, 1.0}, spin_rate * t);
-  const Quat& q = s.world().bodies.orientation[0];
-  const double sign = q.w * expected.w >= 0.0 ? 1.0 : -1.0;
-  const double dq = std::hypot(std::hypot(q.w - sign * expected.w, q.x - sign * expected.x),
-                               std::hypot(q.y - sign * expected.y, q.z - sign * expected.z));
-  std::printf("symmetric top after %g s: |q - closed form| = %.2e\n", t, dq);
-  EXPECT_LT(dq, 1.0e-10);
+  // dt = 1 ms: turns of ~2e-3 rad per step, by series; 50 ms: ~0.1 rad, beyond them (sqrt and libm).
+  for (const double dt : {1.0e-3, 5.0e-2}) {
+    Simulation s = make_sim(lone_body_world(shape, q0, rotate(q0, omega_body0)), dt);
+    const Vec3 inertia = shape.inertia_cm(1.0);
+    const Vec3 l_world = rotate(q0, hadamard(inertia, omega_body0));
+    // The body turns about its axis at L3 (1/I3 - 1/I1) = omega3 (I1 - I3) / I1, the opposite of the rate at
+    // which L (and omega) precess about that axis in the body frame.
+    const double spin_rate = omega_body0.z * (inertia.x - inertia.z) / inertia.x;
+    const int steps = static_cast<int>(std::lround(30.0 / dt));  // 30 s: 3.8 turns about the axis, 26 about L
+    s.run_steps(steps);
+    const double t = steps * dt;
+    const Quat expected = axis_angle(l_world / norm(l_world), norm(l_world) / inertia.x * t) * q0 *
+                          axis_angle({0.0, 0.0, 1.0}, spin_rate * t);
+    const Quat& q = s.world().bodies.orientation[0];
+    const double sign = q.w * expected.w >= 0.0 ? 1.0 : -1.0;
+    const double dq = std::hypot(std::hypot(q.w - sign * expected.w, q.x - sign * expected.x),
+                                 std::hypot(q.y - sign * expected.y, q.z - sign * expected.z));
+    std::printf("symmetric top after %g s at dt = %g s: |q - closed form| = %.2e\n", t, dt, dq);
+    EXPECT_LT(dq, 1.0e-10) << "dt " << dt;
+  }
 }
 
 TEST(TorqueFreeSymmetricTop, TheGeneralSplittingPrecessesWithASecondOrderError) {
@@ -361,7 +363,6 @@ TEST(RigidBodyIntegrator, SubRotationIsExactAndKeepsTheWorldAngularMomentum) {
   }
 }
 
-
 TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) {
   // The turn uses a Taylor series below 0.05 rad and libm above: tiny and step-sized angles, and both sides
   // of the split, must give the rotation libm gives.
@@ -373,8 +374,8 @@ TEST(RigidBodyIntegrator, SubRotationsOfStepSizedAnglesAgreeWithLibmToRoundOff) 
       const double tau = 2.0 * half_angle / (l[k] * inv_inertia[k]);
       Vec3 axis{};
       axis[k] = 1.0;
-      const Quat expected = q * Quat{std::cos(half_angle), axis.x * std::sin(half_angle),
-                                     axis.y * std::sin(half_angle), axis.z * std::sin(half_angle)};
+      const Quat expected = q * Quat{std::cos(half_angle), axis.x * std::sin(half_angle), axis.y * std::sin(half_angle),
+                                     axis.z * std::sin(half_angle)};
       const double c = std::cos(2.0 * half_angle), s = std::sin(2.0 * half_angle);
       const int i = (k + 1) % 3, j = (k + 2) % 3;
       const double li = c * l[i] + s * l[j], lj = -s * l[i] + c * l[j];
@@ -413,7 +414,7 @@ TEST(RigidBodyIntegrator, AFreeSphereTurnsAboutItsAngularVelocityByOmegaTimesT) 
   // A 1 m sphere in the 100 m box (a millimetre grain there would need a vast cell grid); the same angle
   // per step, |omega| dt / 2 = 2.8e-4 rad, as a DEM grain spinning at 560 rad/s with dt = 1 us.
   const Vec3 omega{0.3, -0.12, 0.45};  // rad/s, world frame
-  const double dt = 1.0e-3;           // s
+  const double dt = 1.0e-3;            // s
   Simulation s = make_sim(lone_body_world(CompositeShape::sphere(1.0), q0, omega), dt);
   const Vec3 l_body0 = s.world().bodies.angular_momentum[0];
   const int steps = 20000;  // 11 rad in all
