@@ -92,10 +92,12 @@ inline void gather_touching(const World& w, const std::uint32_t* first, const st
     b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
     // cap_side * (axis . arm - cap_plane) >= 0 is (cap_side axis) . arm - cap_side cap_plane >= 0 exactly
     // (cap_side is -1, 0 or 1).
+    // A ball without a cap (a sphere's) leaves its body's axis and cap plane unread: one branch, the same way
+    // for every contact in a bed of spheres or of composites, against two loads from random places.
     const double si = cap_filter ? balls.cap_side[i] : 0.0, sj = cap_filter ? balls.cap_side[j] : 0.0;
-    const Vec3 ai = si * bodies.axis[bi], aj = sj * bodies.axis[bj];
+    const Vec3 ai = si != 0.0 ? si * bodies.axis[bi] : Vec3{}, aj = sj != 0.0 ? sj * bodies.axis[bj] : Vec3{};
     b.aix[k] = ai.x, b.aiy[k] = ai.y, b.aiz[k] = ai.z, b.ajx[k] = aj.x, b.ajy[k] = aj.y, b.ajz[k] = aj.z;
-    b.pi[k] = si * balls.cap_plane[i], b.pj[k] = sj * balls.cap_plane[j];
+    b.pi[k] = si != 0.0 ? si * balls.cap_plane[i] : 0.0, b.pj[k] = sj != 0.0 ? sj * balls.cap_plane[j] : 0.0;
   }
 }
 
