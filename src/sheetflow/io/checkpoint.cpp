@@ -64,6 +64,7 @@ struct CheckpointAccess {
   static void forget_derived(S& sim) {
     sim.list_.forget_cuts();
     sim.plan_body_split();
+    if (sim.fluid_) sim.fluid_->derive_drag_constants();
   }
   // Why the restored state cannot be run, if it cannot: the CRC catches damage, these a checkpoint of
   // another case with the same counts, or a file made to pass the CRC, which the step would otherwise follow
