@@ -113,6 +113,28 @@ TEST(NeighbourList, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
   EXPECT_GT(boundary_pairs, 50u);
 }
 
+TEST(NeighbourList, ListsForEachWallTheMobileBallsWithinTheSkinOfIt) {
+  std::mt19937_64 rng(8);
+  World w = random_mixture(rng);
+  w.walls.push_back({{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});        // floor
+  w.walls.push_back({{0.0, 0.0, 8.0 * r}, {0.0, 0.0, -1.0}});   // lid
+  NeighbourList list;
+  list.configure(w, skin, r);
+  list.rebuild(w);
+  ASSERT_EQ(list.walls_listed(), 2u);
+  std::size_t listed = 0;
+  for (std::size_t wi = 0; wi < 2; ++wi) {
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t i = 0; i < w.balls.size(); ++i) {
+      const double gap = dot(w.balls.position[i] - w.walls[wi].point, w.walls[wi].normal) - w.balls.radius[i];
+      if (!w.bodies.frozen(w.balls.body[i]) && gap < skin) expected.push_back(i);
+    }
+    EXPECT_EQ(list.wall_candidates(wi), expected) << "wall " << wi;
+    listed += expected.size();
+  }
+  EXPECT_GT(listed, 10u);  // the mixture has balls at and below both walls
+}
+
 TEST(NeighbourList, RebuildsWhenABallMovesHalfTheSkinAndNeverMissesAContact) {
   std::mt19937_64 rng(42);
   World w = random_mixture(rng);

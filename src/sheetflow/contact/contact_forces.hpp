@@ -144,11 +144,13 @@ extern template void accumulate_pairs<true, LinearSpringDashpot>(World&, Neighbo
                                                                 const ContactOptions&, double, std::size_t,
                                                                 std::size_t, Vec3*, Vec3*, ContactStats&);
 
-// The contacts of balls [ball_begin, ball_end) with every wall, added into force[] and torque[].
+// The contacts of balls [ball_begin, ball_end) with every wall, added into force[] and torque[]. Only the
+// list's wall candidates are visited: the other balls cannot touch a wall before the next rebuild, and their
+// wall springs are zero (cleared the step they came apart, at least a step before they left the candidates).
 template <bool Rolling, class Law>
-void accumulate_walls(World& w, WallHistory& wall_history, const Law& law, const ContactOptions& opt, double dt,
-                      std::uint32_t ball_begin, std::uint32_t ball_end, Vec3* force, Vec3* torque,
-                      ContactStats& stats) {
+void accumulate_walls(World& w, const NeighbourList& list, WallHistory& wall_history, const Law& law,
+                      const ContactOptions& opt, double dt, std::uint32_t ball_begin, std::uint32_t ball_end,
+                      Vec3* force, Vec3* torque, ContactStats& stats) {
   const auto& bodies = w.bodies;
   const auto& balls = w.balls;
   const std::size_t nb = balls.size();
@@ -156,9 +158,10 @@ void accumulate_walls(World& w, WallHistory& wall_history, const Law& law, const
     const Wall& wall = w.walls[wi];
     Vec3* wall_springs = wall_history.spring.data() + wi * nb;
     Vec3* wall_rolling = Rolling ? wall_history.rolling.data() + wi * nb : nullptr;
-    for (std::uint32_t i = ball_begin; i < ball_end; ++i) {
+    const std::vector<std::uint32_t>& near = list.wall_candidates(wi);
+    for (auto it = std::lower_bound(near.begin(), near.end(), ball_begin); it != near.end() && *it < ball_end; ++it) {
+      const std::uint32_t i = *it;
       const std::uint32_t bi = balls.body[i];
-      if (bodies.inv_mass[bi] == 0.0) continue;
       const double ri = balls.radius[i];
       const double gap = dot(balls.position[i] - wall.point, wall.normal);
       if (gap >= ri) {
@@ -206,12 +209,13 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
   auto& bodies = w.bodies;
   const std::size_t pairs = list.size();
   const auto nb = static_cast<std::uint32_t>(w.balls.size());
+  if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
   if (threads <= 1 || scratch == nullptr) {
     ContactStats stats;
     detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, 0, pairs, bodies.force.data(), bodies.torque.data(),
                                       stats);
-    detail::accumulate_walls<Rolling>(w, wall_history, law, opt, dt, 0, nb, bodies.force.data(), bodies.torque.data(),
-                                      stats);
+    detail::accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt, 0, nb, bodies.force.data(),
+                                      bodies.torque.data(), stats);
     return stats;
   }
   ContactScratch& s = *scratch;
@@ -235,7 +239,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     const bool as_planned = used == t_count;
     detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
                                       as_planned ? cuts[t + 1] : me.end(pairs), f.data(), tq.data(), mine);
-    detail::accumulate_walls<Rolling>(w, wall_history, law, opt, dt,
+    detail::accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt,
                                       static_cast<std::uint32_t>(ball_part_begin(split, me, nb)),
                                       static_cast<std::uint32_t>(ball_part_end(split, me, nb)), f.data(), tq.data(),
                                       mine);

@@ -17,6 +17,7 @@ void NeighbourList::configure(const World& w, double skin, double max_radius) {
   spring_.clear();
   rolling_.clear();
   position_at_build_.clear();
+  wall_balls_.clear();
 }
 
 bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* split) const {
@@ -129,8 +130,24 @@ void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split)
   spring_.swap(new_spring_);
   rolling_.swap(new_rolling_);
   position_at_build_ = pos;
+  derive_wall_candidates(w);
   ++rebuilds_;
   cuts_.clear();
+}
+
+void NeighbourList::derive_wall_candidates(const World& w) {
+  wall_balls_.resize(w.walls.size());
+  const bool built = position_at_build_.size() == w.balls.size();
+  for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
+    const Wall& wall = w.walls[wi];
+    auto& near = wall_balls_[wi];
+    near.clear();
+    for (std::uint32_t i = 0; i < w.balls.size(); ++i) {
+      if (w.bodies.frozen(w.balls.body[i])) continue;
+      // Without build positions (never built) every mobile ball is a candidate.
+      if (!built || dot(position_at_build_[i] - wall.point, wall.normal) < w.balls.radius[i] + skin_) near.push_back(i);
+    }
+  }
 }
 
 const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std::size_t parts) {

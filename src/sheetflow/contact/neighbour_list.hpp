@@ -39,6 +39,13 @@ class NeighbourList {
   std::vector<Vec3>& rolling_moments() { return rolling_; }
   const std::vector<Vec3>& rolling_moments() const { return rolling_; }
   std::uint64_t rebuild_count() const { return rebuilds_; }
+  // The balls of mobile bodies that may touch wall `wall` before the next rebuild (surface within the skin
+  // of it at the last build), in ball order. The others cannot reach it: they would first move more than
+  // half the skin, which triggers a rebuild.
+  const std::vector<std::uint32_t>& wall_candidates(std::size_t wall) const { return wall_balls_[wall]; }
+  // wall_candidates from the build positions (after a rebuild, and after a checkpoint restores them).
+  void derive_wall_candidates(const World& world);
+  std::size_t walls_listed() const { return wall_balls_.size(); }
   // Where to cut the pairs into `parts` contiguous ranges of about equal work for the threaded contact loop:
   // parts + 1 indices from 0 to size(). A pair whose balls overlapped at the last build weighs
   // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test). Computed from the
@@ -62,6 +69,7 @@ class NeighbourList {
   bool keep_rolling_ = false;
   std::vector<Vec3> rolling_;
   std::vector<Vec3> position_at_build_;
+  std::vector<std::vector<std::uint32_t>> wall_balls_;  // [wall]
   // Scratch, kept to avoid allocation on rebuild.
   std::vector<std::uint32_t> new_a_, new_b_;
   std::vector<std::vector<std::uint32_t>> part_a_, part_b_, part_candidates_;  // [thread]

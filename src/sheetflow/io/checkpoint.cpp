@@ -66,6 +66,11 @@ struct CheckpointAccess {
     sim.plan_body_split();
     if (sim.fluid_) sim.fluid_->derive_drag_constants();
   }
+  // What is computed from the restored state once it has passed `refusal` (it follows the state's indices).
+  template <class S>
+  static void derive_checked(S& sim) {
+    sim.list_.derive_wall_candidates(sim.world_);
+  }
   // Why the restored state cannot be run, if it cannot: the CRC catches damage, these a checkpoint of
   // another case with the same counts, or a file made to pass the CRC, which the step would otherwise follow
   // out of bounds or into NaN (found by fuzzing: fuzz/checkpoint_fuzzer.cpp).
@@ -181,6 +186,7 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
   CheckpointAccess::forget_derived(sim);
   if (const auto why = CheckpointAccess::refusal(sim, case_box))
     throw std::runtime_error(path + ": " + *why + "; remove it or run with --overwrite");
+  CheckpointAccess::derive_checked(sim);
   // The pair list comes back as saved (same program, same skin): rebuilds then fall on the same steps.
   const double forcing_start = in.get<double>();
   // FreeStream refuses a NaN start with std::invalid_argument; a reader refuses with std::runtime_error
