@@ -32,19 +32,14 @@ FluidCoupling::FluidCoupling(FluidColumn column, FreeStream free_stream, const C
 void FluidCoupling::attach(World& w) {
   const double rho = column_.settings().density_kg_per_m3;
   Bodies& b = w.bodies;
+  const double nu = column_.settings().kinematic_viscosity_m2_per_s;
   d_n_.resize(b.size());
+  drag_of_.resize(b.size());
   for (std::size_t i = 0; i < b.size(); ++i) {
     d_n_[i] = std::cbrt(6.0 * b.volume[i] / std::numbers::pi);
+    drag_of_[i] = GrainDrag(d_n_[i], rho, nu);
     if (!b.frozen(i)) b.inv_mass[i] = 1.0 / (b.mass[i] + s_.added_mass_coefficient * rho * b.volume[i]);
   }
-  derive_drag_constants();
-}
-
-void FluidCoupling::derive_drag_constants() {
-  const double rho = column_.settings().density_kg_per_m3;
-  const double nu = column_.settings().kinematic_viscosity_m2_per_s;
-  drag_of_.resize(d_n_.size());
-  for (std::size_t i = 0; i < d_n_.size(); ++i) drag_of_[i] = GrainDrag(d_n_[i], rho, nu);
 }
 
 void FluidCoupling::exchange(World& w, double t, double dt, int threads, const BodySplit* split) {

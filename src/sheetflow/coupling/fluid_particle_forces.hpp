@@ -53,8 +53,6 @@ class FluidCoupling {
 
  private:
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
-  // drag_of_ from d_n_ (after attach, and after a checkpoint restores d_n_).
-  void derive_drag_constants();
   FluidColumn column_;
   FreeStream free_stream_;
   CouplingSettings s_;
