@@ -4,7 +4,6 @@
 
 #include <vector>
 
-#include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/coupling/slab_concentration.hpp"
 #include "sheetflow/fluid/fluid_column.hpp"
 #include "sheetflow/fluid/free_stream.hpp"
@@ -59,7 +58,6 @@ class FluidCoupling {
   std::vector<double> raw_c_, source_, inertia_, drag_, dudt_, previous_u_;
   std::vector<double> correction_;  // c* of each slab in this exchange
   std::vector<double> d_n_;    // volume-equivalent diameter of each body, m
-  std::vector<GrainDrag> drag_of_;  // each body's drag-law constants
   std::vector<double> beta_;   // drag factor β of each body in this exchange, kg/s
   std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
   double fixed_force_x_ = 0.0;
