@@ -9,8 +9,10 @@ half-cycle transport and peak rate of the quasi-steady formulas of Ribberink (19
 flat-bed runs' wave and grains (tools/empirical_transport.py), against the runs; drawn in figure 5.
 
 Reads each run's summary.json, flux.csv and cycles.csv (docs/PLOTS.md). Prints "plot: PATH" per figure.
+--partial: an unfinished run (no summary.json) enters with the scored half cycles of its cycles.csv.partial so
+far (open markers in figure 4, finished = 0 in figure4.csv); without it such a run is an error.
 
-Usage: python3 tools/king_report.py [-o OUT_DIR] RUN_DIR...
+Usage: python3 tools/king_report.py [-o OUT_DIR] [--partial] RUN_DIR...
 """
 import json
 import os
@@ -27,12 +29,49 @@ import numpy as np  # noqa: E402
 TAN_PHI = 0.63
 MARKER = {"spheres": "o", "composites": "s"}
 
-def load(run):
-    with open(os.path.join(run, "summary.json")) as f:
-        s = json.load(f)
-    s["run"] = run
+def shape_name(case):
+    """As the sheet-flow command names a run's grains in summary.json: spheres, composites or both."""
+    names = []
+    for g in case.get("grains", []):
+        n = "spheres" if g.get("shape") == "sphere" else "composites"
+        if n not in names:
+            names.append(n)
+    return "+".join(names) or "none"
+
+
+def summary_so_far(run, case):
+    """The fields of summary.json that the report reads, from an unfinished run's scored cycles so far
+    (cycles.csv.partial; --partial)."""
+    path = result_path(run, "cycles.csv")
+    rows = read_csv(text_columns=True, path=path) if path else []
+    s = {"shape": shape_name(case), "bed_slope": case["domain"].get("bed_slope", 0.0),
+         "amplitude_m_per_s": case["fluid"]["free_stream"]["amplitude_m_per_s"],
+         "period_s": case["fluid"]["free_stream"]["period_s"]}
+    for part in ("first_half", "second_half", "period"):
+        q = [float(c["transport_m2"]) for c in rows if int(c["scored"]) == 1 and c["part"] == part]
+        peak = [float(c["peak_rate_m2_per_s"]) for c in rows if int(c["scored"]) == 1 and c["part"] == part]
+        s[part] = {"n": len(q), "mean_transport_m2": float(np.mean(q)) if q else float("nan"),
+                   "sd_transport_m2": float(np.std(q, ddof=1)) if len(q) > 1 else None,
+                   "mean_peak_rate_m2_per_s": float(np.mean(peak)) if peak else float("nan")}
+    return s
+
+
+def load(run, partial=False):
     with open(os.path.join(run, "case.resolved.toml"), "rb") as f:
-        s["case"] = tomllib.load(f)
+        case = tomllib.load(f)
+    summary = os.path.join(run, "summary.json")
+    if os.path.isfile(summary):
+        with open(summary) as f:
+            s = json.load(f)
+        s["finished"] = True
+    elif partial:
+        s = summary_so_far(run, case)
+        s["finished"] = False
+    else:
+        sys.exit(f"{run}: an unfinished run (no summary.json): continue it with `sheetflow resume {run}`, or "
+                 "pass --partial to report the scored half cycles it has so far")
+    s["run"] = run
+    s["case"] = case
     return s
 
 
@@ -70,30 +109,41 @@ def figure4(runs, out):
     rows = []
     for s in runs:
         h = s["first_half"]
-        rows.append((s["shape"], s["bed_slope"], h["mean_transport_m2"], h["sd_transport_m2"], h["n"], s["run"]))
+        if h["n"] == 0:
+            continue  # an unfinished run without a scored first half cycle yet
+        rows.append((s["shape"], s["bed_slope"], h["mean_transport_m2"], h["sd_transport_m2"], h["n"], s["run"],
+                     s["finished"]))
     flat = [r[2] for r in rows if r[0] == "composites" and r[1] == 0.0]
     ref = flat[0] if flat else None
     with open(os.path.join(out, "figure4.csv"), "w") as f:
-        f.write("shape,bed_slope,mean_transport_m2,sd_transport_m2,n,normalised_by_composite_flat_bed,energetics,run\n")
-        for shape, slope, q, sd, n, run in sorted(rows):
+        f.write("shape,bed_slope,mean_transport_m2,sd_transport_m2,n,normalised_by_composite_flat_bed,energetics,run,"
+                "finished\n")
+        for shape, slope, q, sd, n, run, done in sorted(rows):
             norm = q / ref if ref else float("nan")
-            f.write(f"{shape},{slope},{q},{sd if sd is not None else 'nan'},{n},{norm},{1 + slope / TAN_PHI},{run}\n")
+            f.write(f"{shape},{slope},{q},{sd if sd is not None else 'nan'},{n},{norm},{1 + slope / TAN_PHI},{run},"
+                    f"{int(done)}\n")
     fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.4, 3.6))
     slopes = [r[1] for r in rows]
     xs = np.linspace(min(slopes + [-0.12]) - 0.01, max(slopes + [0.18]) + 0.01, 50)
     ax.plot(xs, 1 + xs / TAN_PHI, color=BLACK, ls="--", lw=1,
             label="energetics: 1 + tan β / tan φ, tan φ = 0.63")
     for shape in ("spheres", "composites"):
-        pts = sorted((r[1], r[2], r[3], r[4]) for r in rows if r[0] == shape)
+        pts = sorted((r[1], r[2], r[3], r[4], r[6]) for r in rows if r[0] == shape)
         if not pts or not ref:
             continue
-        x = np.array([p[0] for p in pts])
-        y = np.array([p[1] for p in pts]) / ref
-        e = np.array([p[2] if p[2] is not None else 0.0 for p in pts]) / abs(ref)
-        ns = sorted({p[3] for p in pts})
-        n = f"{ns[0]} half cycle{'s' if ns[0] != 1 else ''}" if len(ns) == 1 else f"{ns[0]}–{ns[-1]} half cycles"
-        ax.errorbar(x, y, yerr=e, fmt=MARKER.get(shape, "D"), color=SHAPE_COLOUR.get(shape), ms=5, capsize=3,
-                    label=f"{shape} ({n} per slope)")
+        for done in (True, False):  # unfinished runs (--partial) open
+            sel = [p for p in pts if p[4] == done]
+            if not sel:
+                continue
+            ns = sorted({p[3] for p in sel})
+            n = f"{ns[0]} half cycle{'s' if ns[0] != 1 else ''}" if len(ns) == 1 else f"{ns[0]}–{ns[-1]} half cycles"
+            x = np.array([p[0] for p in sel])
+            y = np.array([p[1] for p in sel]) / ref
+            e = np.array([p[2] if p[2] is not None else 0.0 for p in sel]) / abs(ref)
+            colour = SHAPE_COLOUR.get(shape)
+            ax.errorbar(x, y, yerr=e, fmt=MARKER.get(shape, "D"), color=colour, ms=5, capsize=3,
+                        mfc=colour if done else "none",
+                        label=f"{shape} ({n} per slope)" if done else f"{shape}, unfinished runs ({n} so far)")
     if not ref:
         ax.text(0.5, 0.5, "no composites run on the flat bed (tan β = 0):\nnothing to normalise by",
                 ha="center", va="center", transform=ax.transAxes)
@@ -174,13 +224,18 @@ def figure5(runs, out, bins=50, formulas=()):
 
 def main():
     argv = sys.argv[1:]
-    out = "."
-    if len(argv) >= 2 and argv[0] == "-o":
-        out, argv = argv[1], argv[2:]
+    out, partial = ".", False
+    while argv and argv[0] in ("-o", "--partial"):
+        if argv[0] == "--partial":
+            partial, argv = True, argv[1:]
+        elif len(argv) >= 2:
+            out, argv = argv[1], argv[2:]
+        else:
+            break
     if not argv:
         sys.exit(__doc__)
     os.makedirs(out, exist_ok=True)
-    runs = [load(r) for r in argv]
+    runs = [load(r, partial) for r in argv]
     formulas = empirical(runs, out)
     for figure in (figure4(runs, out), figure5(runs, out, formulas=formulas)):
         print("plot:", figure)

@@ -34,6 +34,21 @@ std::vector<std::vector<double>> rows_of(const std::string& text) {
   return rows;
 }
 
+// The cells of each row after the header, as text.
+std::vector<std::vector<std::string>> text_rows_of(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 TEST(FluidRun, TheFluidAloneRunsFromACaseAndItsUpperSlabsFollowTheFreeStream) {
   TempFolder tmp;
   // Laminar 2 cm column, Stokes layer of 1.2 mm: far from the wall the fluid moves with U∞.
@@ -116,6 +131,44 @@ TEST(SheetFlowCommand, WritesFluxCyclesProfilesAndASummaryThatTheReportTurnsInto
     EXPECT_GT(std::stod(cells[6]), 0.0) << "half-cycle transport of " << cells[0];
   }
   EXPECT_EQ(rows, 3);
+}
+
+TEST(SheetFlowCommand, TheReportRefusesAnUnfinishedRunByNameUnlessAskedForTheScoredCyclesSoFar) {
+  TempFolder tmp;
+  write_text(tmp.path() / "flat.toml", tiny_sheet_flow(0.0, "flat"));
+  write_text(tmp.path() / "steep.toml", tiny_sheet_flow(0.1, "steep"));
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot flat.toml").exit_code, 0);
+  // Stopped after the scored period's first half cycle (settle 0.02 s, discarded period to 0.12 s).
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot steep.toml --stop-at-s 0.19").exit_code, 0);
+  ASSERT_FALSE(fs::exists(tmp.path() / "steep" / "summary.json"));
+  const RunResult refused = sheetflow_in(tmp.path(), "report -o report flat steep");
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("steep: an unfinished run"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--partial"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(tmp.path() / "report" / "figure4.csv"));
+  const RunResult rep = sheetflow_in(tmp.path(), "report --partial -o report flat steep");
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  const auto rows = text_rows_of(read_text(tmp.path() / "report" / "figure4.csv"));
+  ASSERT_EQ(rows.size(), 2u);  // spheres on both slopes, sorted by slope
+  ASSERT_EQ(rows[0].size(), 9u);
+  EXPECT_EQ(rows[0][0], "spheres");
+  EXPECT_EQ(std::stod(rows[0][1]), 0.0);
+  EXPECT_EQ(std::stod(rows[1][1]), 0.1);
+  EXPECT_EQ(rows[0][4], "1");  // n: the finished run's one scored first half cycle
+  EXPECT_EQ(rows[1][4], "1");  // the unfinished run's one so far
+  EXPECT_EQ(rows[0][8], "1");  // finished
+  EXPECT_EQ(rows[1][8], "0");  // unfinished
+  // The unfinished run's Q is the scored first half cycle of its cycles.csv.partial.
+  int scored = 0;
+  for (const auto& row : text_rows_of(read_text(tmp.path() / "steep" / "cycles.csv.partial")))
+    if (row[1] == "first_half" && row[2] == "1") {
+      EXPECT_NEAR(std::stod(rows[1][2]), std::stod(row[5]), 1e-12 * std::abs(std::stod(row[5])));
+      ++scored;
+    }
+  EXPECT_EQ(scored, 1);
+  const RunResult not_a_run = sheetflow_in(tmp.path(), "report --partial -o report flat report");
+  EXPECT_NE(not_a_run.exit_code, 0);
+  EXPECT_NE(not_a_run.err.find("not a sheet-flow run folder"), std::string::npos) << not_a_run.err;
 }
 
 TEST(SheetFlowCommand, ARunStoppedWithACheckpointAndContinuedWritesExactlyTheUninterruptedRunsFiles) {
