@@ -20,20 +20,6 @@ using testing::sheetflow_in;
 using testing::TempFolder;
 using testing::write_text;
 
-std::vector<std::vector<double>> rows_of(const std::string& text) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::istringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 // The cells of each row after the header, as text.
 std::vector<std::vector<std::string>> text_rows_of(const std::string& text) {
   std::vector<std::vector<std::string>> rows;
@@ -44,6 +30,17 @@ std::vector<std::vector<std::string>> text_rows_of(const std::string& text) {
     std::vector<std::string> row;
     std::istringstream cells(line);
     for (std::string cell; std::getline(cells, cell, ',');) row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// The same, each cell a number.
+std::vector<std::vector<double>> rows_of(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  for (const auto& cells : text_rows_of(text)) {
+    std::vector<double> row;
+    for (const auto& cell : cells) row.push_back(std::stod(cell));
     rows.push_back(row);
   }
   return rows;
@@ -119,18 +116,12 @@ TEST(SheetFlowCommand, WritesFluxCyclesProfilesAndASummaryThatTheReportTurnsInto
   for (const char* f : {"figure4.png", "figure4.csv", "figure5.png", "figure5.csv", "empirical.csv"})
     EXPECT_TRUE(fs::is_regular_file(tmp.path() / "report" / f)) << f;
   // Three formula rows (Ribberink with two roughnesses, Nielsen), each with the flat run's ratio to it.
-  std::istringstream formulas(read_text(tmp.path() / "report" / "empirical.csv"));
-  std::string line;
-  std::getline(formulas, line);  // header
-  int rows = 0;
-  for (; std::getline(formulas, line); ++rows) {
-    std::vector<std::string> cells;
-    std::istringstream in(line);
-    for (std::string cell; std::getline(in, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 8u) << line;
+  const auto formulas = text_rows_of(read_text(tmp.path() / "report" / "empirical.csv"));
+  for (const auto& cells : formulas) {
+    ASSERT_EQ(cells.size(), 8u) << cells[0];
     EXPECT_GT(std::stod(cells[6]), 0.0) << "half-cycle transport of " << cells[0];
   }
-  EXPECT_EQ(rows, 3);
+  EXPECT_EQ(formulas.size(), 3u);
 }
 
 TEST(SheetFlowCommand, TheReportRefusesAnUnfinishedRunByNameUnlessAskedForTheScoredCyclesSoFar) {
