@@ -332,6 +332,18 @@ TEST(BedSlope, TheBuoyantWeightOfAGrainTurnsWithTheBedSlope) {
   EXPECT_GT(b.force[0].x, 0.0);
 }
 
+TEST(DragLaw, AGrainsWorkedOutConstantsGiveTheDragLawsFactor) {
+  for (const double d : {0.2e-3, 1.1e-3, 5e-3}) {
+    const GrainDrag grain(d, kRho, kNu);
+    for (const double w : {0.0, 1e-6, 0.003, 0.07, 1.5}) {
+      for (const double c : {0.0, 0.3, 0.6}) {
+        const double expected = drag_factor(w, d, c, kRho, kNu);
+        EXPECT_NEAR(grain.factor(w, concentration_correction(c)), expected, 1e-14 * expected) << d << " " << w;
+      }
+    }
+  }
+}
+
 TEST(DragLaw, TheCorrectionIsOneInClearWaterAndGrowsWithConcentration) {
   EXPECT_DOUBLE_EQ(concentration_correction(0.0), 1.0);
   EXPECT_NEAR(concentration_correction(0.3), std::pow(0.67, -2.5), 1e-12);

@@ -27,6 +27,24 @@ inline double drag_factor_with_correction(double slip_speed_m_per_s, double d_n_
   return 0.5 * rho_kg_per_m3 * area * correction * per_speed;
 }
 
+// drag_factor_with_correction of one grain of volume-equivalent diameter d_n, with its constants worked out
+// once: β = c* (stokes + intermediate √|w| + quadratic |w|), one square root and no division per step.
+struct GrainDrag {
+  double stokes = 0.0;        // ½ ρ A 24 ν / d_n, kg/s
+  double intermediate = 0.0;  // ½ ρ A 4 √(ν / d_n), kg/(m^0.5 s^0.5)
+  double quadratic = 0.0;     // ½ ρ A 0.4, kg/m
+  GrainDrag() = default;
+  GrainDrag(double d_n_m, double rho_kg_per_m3, double nu_m2_per_s) {
+    const double half_rho_area = 0.5 * rho_kg_per_m3 * 0.25 * std::numbers::pi * d_n_m * d_n_m;
+    stokes = half_rho_area * 24.0 * nu_m2_per_s / d_n_m;
+    intermediate = half_rho_area * 4.0 * std::sqrt(nu_m2_per_s / d_n_m);
+    quadratic = half_rho_area * 0.4;
+  }
+  double factor(double slip_speed_m_per_s, double correction) const {
+    return correction * (stokes + intermediate * std::sqrt(slip_speed_m_per_s) + quadratic * slip_speed_m_per_s);
+  }
+};
+
 // The same at slab concentration c.
 inline double drag_factor(double slip_speed_m_per_s, double d_n_m, double c, double rho_kg_per_m3,
                           double nu_m2_per_s) {

@@ -37,6 +37,14 @@ void FluidCoupling::attach(World& w) {
     d_n_[i] = std::cbrt(6.0 * b.volume[i] / std::numbers::pi);
     if (!b.frozen(i)) b.inv_mass[i] = 1.0 / (b.mass[i] + s_.added_mass_coefficient * rho * b.volume[i]);
   }
+  derive_drag_constants();
+}
+
+void FluidCoupling::derive_drag_constants() {
+  const double rho = column_.settings().density_kg_per_m3;
+  const double nu = column_.settings().kinematic_viscosity_m2_per_s;
+  drag_of_.resize(d_n_.size());
+  for (std::size_t i = 0; i < d_n_.size(); ++i) drag_of_[i] = GrainDrag(d_n_[i], rho, nu);
 }
 
 void FluidCoupling::exchange(World& w, double t, double dt, int threads, const BodySplit* split) {
@@ -47,7 +55,6 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   auto c = column_.concentration();
 
   const double rho = column_.settings().density_kg_per_m3;
-  const double nu = column_.settings().kinematic_viscosity_m2_per_s;
   const double cm = s_.added_mass_coefficient;
   pressure_gradient_ = dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
   const double inv_area = 1.0 / w.box.plan_area();
@@ -77,7 +84,7 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
       // top slab's flow, and adds nothing to the column's concentration or momentum (docs/MODEL.md).
       const bool above = b.position[i].z >= top;
       const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-      const double beta = drag_factor_with_correction(norm(slip), d_n_[i], above ? 1.0 : correction_[k], rho, nu);
+      const double beta = drag_of_[i].factor(norm(slip), above ? 1.0 : correction_[k]);
       const double alpha = rho * b.volume[i] * cm;
       slab_[i] = k;
       beta_[i] = beta;

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/coupling/slab_concentration.hpp"
 #include "sheetflow/fluid/fluid_column.hpp"
 #include "sheetflow/fluid/free_stream.hpp"
@@ -52,12 +53,15 @@ class FluidCoupling {
 
  private:
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
+  // drag_of_ from d_n_ (after attach, and after a checkpoint restores d_n_).
+  void derive_drag_constants();
   FluidColumn column_;
   FreeStream free_stream_;
   CouplingSettings s_;
   std::vector<double> raw_c_, source_, inertia_, drag_, dudt_, previous_u_;
   std::vector<double> correction_;  // c* of each slab in this exchange
   std::vector<double> d_n_;    // volume-equivalent diameter of each body, m
+  std::vector<GrainDrag> drag_of_;  // each body's drag-law constants
   std::vector<double> beta_;   // drag factor β of each body in this exchange, kg/s
   std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
   double fixed_force_x_ = 0.0;

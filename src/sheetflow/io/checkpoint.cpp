@@ -64,6 +64,7 @@ struct CheckpointAccess {
   static void forget_derived(S& sim) {
     sim.list_.forget_cuts();
     sim.plan_body_split();
+    if (sim.fluid_) sim.fluid_->derive_drag_constants();
   }
   // What is computed from the restored state once it has passed `refusal` (it follows the state's indices).
   template <class S>
