@@ -188,10 +188,14 @@ TEST(SheetFlowCommand, ATerminatedRunCheckpointsAndContinuesExactly) {
   write_text(tmp.path() / "case.toml", text);
   ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o whole").exit_code, 0);
   const std::string cmd = "cd '" + tmp.path().string() + "' && { '" + std::string(SHEETFLOW_BINARY) + "'" +
-                          " sheet-flow -q --no-plot case.toml -o parts >out.txt 2>err.txt & pid=$!; sleep 2; "
+                          " sheet-flow -q --no-plot case.toml -o parts >out.txt 2>err.txt & pid=$!; "
+                          // The signal comes once the wave has run a sixth of its course (20 rows of flux of
+                          // 124), not after a fixed time, which a fast build could outrun.
+                          "f=parts/flux.csv.partial; for i in $(seq 3000); do "
+                          "[ -f $f ] && [ $(wc -l < $f) -ge 20 ] && break; sleep 0.02; done; "
                           "kill -TERM $pid; wait $pid; echo $? >code.txt; }";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  if (!fs::exists(tmp.path() / "parts" / "checkpoint.bin")) GTEST_SKIP() << "the run ended before the signal";
+  ASSERT_TRUE(fs::exists(tmp.path() / "parts" / "checkpoint.bin")) << read_text(tmp.path() / "err.txt");
   EXPECT_EQ(read_text(tmp.path() / "code.txt"), "143\n") << read_text(tmp.path() / "err.txt");
   EXPECT_NE(read_text(tmp.path() / "err.txt").find("stopped by signal 15"), std::string::npos);
   ASSERT_EQ(sheetflow_in(tmp.path(), "sheet-flow -q --no-plot case.toml -o parts").exit_code, 0);

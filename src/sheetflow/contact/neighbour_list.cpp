@@ -2,6 +2,7 @@
 #include "sheetflow/contact/neighbour_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 
 #include "sheetflow/parallel/thread_part.hpp"
@@ -26,15 +27,15 @@ bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* 
   const double limit2 = 0.25 * skin_ * skin_;
   const PeriodicImage image = w.box.image();
   const std::size_t n = p.size();
-  bool moved = false;
-#pragma omp parallel reduction(|| : moved) num_threads(threads) if (threads > 1)
-  {
-    const ThreadPart me = this_thread_part();
+  std::atomic<bool> moved{false};
+  on_each_thread(threads, [&](const ThreadPart me) {
     const std::size_t end = ball_part_end(split, me, n);
-    for (std::size_t i = ball_part_begin(split, me, n); i < end; ++i)
-      moved = moved || norm2(image(p[i] - position_at_build_[i])) > limit2;
-  }
-  return moved;
+    bool mine = false;
+    for (std::size_t i = ball_part_begin(split, me, n); i < end && !mine; ++i)
+      mine = norm2(image(p[i] - position_at_build_[i])) > limit2;
+    if (mine) moved.store(true, std::memory_order_relaxed);
+  });
+  return moved.load(std::memory_order_relaxed);
 }
 
 bool NeighbourList::update(const World& w, int threads, const BodySplit* split) {
@@ -100,13 +101,11 @@ void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split)
     part_a_[t].clear();
     part_b_[t].clear();
   }
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const ThreadPart me = this_thread_part();
+  on_each_thread(threads, [&](const ThreadPart me) {
     find_pairs(w, static_cast<std::uint32_t>(ball_part_begin(split, me, n)),
                static_cast<std::uint32_t>(ball_part_end(split, me, n)), part_a_[me.index], part_b_[me.index],
                part_candidates_[me.index]);
-  }
+  });
   new_a_.clear();
   new_b_.clear();
   for (std::size_t t = 0; t < parts; ++t) {

@@ -125,9 +125,7 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   };
 
   std::exception_ptr failure;
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const ThreadPart me = this_thread_part();
+  on_each_thread(threads, [&](const ThreadPart me) {
     const std::size_t i0 = part_begin(split, me, b.size()), i1 = part_end(split, me, b.size()), off = me.index * n;
     // The slab concentrations (and c*), summed over the parts in thread order.
     add_slab_concentration(w, dz, s_.rule, i0, i1, std::span<double>(part_c_.data() + off, n));
@@ -158,7 +156,7 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
       }
     }  // the implicit barrier of `single`: every thread sees the new u and du/dt
     if (!failure) second_pass(i0, i1, part_fixed_x_[me.index], bad_body_[me.index]);
-  }
+  });
   if (failure) std::rethrow_exception(failure);
   fixed_force_x_ = 0.0;
   for (std::size_t p = 0; p < parts; ++p) fixed_force_x_ += part_fixed_x_[p];

@@ -15,15 +15,13 @@ inline void start_forces_with_gravity(World& w, int threads = 1, const BodySplit
   auto& b = w.bodies;
   const std::size_t n = b.size();
   const Vec3 g = w.gravity;
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const ThreadPart me = this_thread_part();
+  on_each_thread(threads, [&](const ThreadPart me) {
     const std::size_t end = part_end(split, me, n);
     for (std::size_t i = part_begin(split, me, n); i < end; ++i) {
       b.force[i] = b.inv_mass[i] != 0.0 ? g * b.mass[i] : Vec3{};
       b.torque[i] = Vec3{};
     }
-  }
+  });
 }
 
 }  // namespace sheetflow

@@ -19,16 +19,14 @@ inline void kick_body(Bodies& b, std::size_t i, double h) {
 
 void kick(Bodies& b, double h, int threads, bool refresh_angular_velocity, const BodySplit* split) {
   const std::size_t n = b.size();
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const ThreadPart me = this_thread_part();
+  on_each_thread(threads, [&](const ThreadPart me) {
     const std::size_t end = part_end(split, me, n);
     for (std::size_t k = part_begin(split, me, n); k < end; ++k) {
       if (b.inv_mass[k] == 0.0) continue;
       kick_body(b, k, h);
       if (refresh_angular_velocity) b.angular_velocity[k] = b.angular_velocity_of(k);
     }
-  }
+  });
 }
 
 namespace {
@@ -298,12 +296,8 @@ void drift(World& w, double dt, int threads, const BodySplit* split) {
   // Every body drifts on its own (the pairing above only interleaves arithmetic), so the result is the
   // same for any thread count and split, bit for bit.
   const std::size_t n = w.bodies.size();
-  if (threads <= 1) return drift_range(w, dt, 0, n);
-#pragma omp parallel num_threads(threads)
-  {
-    const ThreadPart me = this_thread_part();
-    drift_range(w, dt, part_begin(split, me, n), part_end(split, me, n));
-  }
+  on_each_thread(threads,
+                 [&](const ThreadPart me) { drift_range(w, dt, part_begin(split, me, n), part_end(split, me, n)); });
 }
 
 }  // namespace sheetflow

@@ -26,4 +26,19 @@ inline ThreadPart this_thread_part() {
 #endif
 }
 
+// Calls part(ThreadPart) once on each thread of a team of `threads`; with one thread, directly on the calling
+// thread. A one-thread OpenMP region is not free: libgomp starts a team for it and, on a thread it did not
+// create (each critical-angle repeat steps on its own std::thread), ends it with a futex system call — four
+// per time step were 13 % of a 250-grain tilting bed's step (docs/PERFORMANCE.md, session 13). The part may
+// hold orphaned `omp barrier`/`omp single` directives; they bind to the team, or to the calling thread alone.
+template <class Part>
+void on_each_thread(int threads, Part&& part) {
+  if (threads <= 1) {
+    part(ThreadPart{});
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  part(this_thread_part());
+}
+
 }  // namespace sheetflow
