@@ -63,6 +63,7 @@ top = "stress_free"                # no stress through the top
 added_mass_coefficient = 0.5       # c_m
 concentration_cap = 0.74           # cap of the slab concentrations (c* diverges at 0.791)
 concentration_rule = "centre_of_mass"   # the paper's rule
+velocity_at_grain = "cm_slab"      # the paper's rule: the CM slab's u; "interpolated": between slab centres
 
 [fluid.free_stream]
 kind = "sine"                      # continuous U_inf = U sin(2 pi t / T) after settling

@@ -6,12 +6,14 @@
 #include <iostream>
 #include <numbers>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "../testing/scene.hpp"
 #include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/coupling/fluid_particle_forces.hpp"
 #include "sheetflow/coupling/slab_concentration.hpp"
+#include "sheetflow/dynamics/gravity.hpp"
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/io/case_reader.hpp"
 #include "sheetflow/scene/scene_builder.hpp"
@@ -193,9 +195,10 @@ TEST(AddedMass, AQuartzGrainLagsTheFluidAsTheEffectiveMassPredicts) {
   EXPECT_NEAR(sim.world().bodies.velocity[0].x / expected, 1.0, 2e-3) << expected;
 }
 
-TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientAndTheWall) {
-  // Grains settling through an oscillating turbulent boundary layer, crossing slabs, no contacts. The column
-  // is 60 mm tall so that no grain rises above it (grains above it exchange nothing with it).
+// Grains settling through an oscillating turbulent boundary layer, crossing slabs, no contacts: the fluid's and
+// the grains' momentum gains and the impulse of the pressure gradient and the wall over 20 000 steps. The
+// column is 60 mm tall so that no grain rises above it (grains above it exchange nothing with it).
+void expect_momentum_closes(const CouplingSettings& settings) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u01;
   World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.07}, {0, 0, -kG});
@@ -207,7 +210,7 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
     add_body(w, testing::beach_sand(0.6e-3), kQuartz, init);
   }
   const double dt = 2e-5;
-  Simulation sim = coupled(std::move(w), dt, water_column(60, 1e-3, true), FreeStream::sine(1.18, 0.5));
+  Simulation sim = coupled(std::move(w), dt, water_column(60, 1e-3, true), FreeStream::sine(1.18, 0.5), settings);
   const double area = 1e-4, dz = 1e-3;
   // Velocity Verlet: the grains' momentum at the half step after the forces of step n (v^n + ½ a^n dt) has
   // taken the kick of exactly the forces whose reaction the fluid took at step n.
@@ -242,6 +245,93 @@ TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientA
   ASSERT_GT(std::abs(particle_gain), 1e-8);  // the grains did exchange momentum
   EXPECT_NEAR(total, impulse, 1e-12 * (std::abs(fluid_gain) + std::abs(particle_gain) + std::abs(impulse)))
       << "fluid " << fluid_gain << ", grains " << particle_gain << ", impulse " << impulse;
+}
+
+TEST(Momentum, FluidAndGrainsTogetherGainExactlyTheImpulseOfThePressureGradientAndTheWall) {
+  expect_momentum_closes({});
+}
+
+TEST(Momentum, WithTheVelocityInterpolatedAtEachGrainTheExchangeStillConservesMomentumExactly) {
+  CouplingSettings s;
+  s.velocity_at_grain = FluidVelocityAtGrain::interpolated;
+  expect_momentum_closes(s);
+}
+
+// Eight beach-sand grains, some fixed, in a column with a sheared flow, for one exchange of each rule.
+struct ExchangeCase {
+  World world;
+  FluidCoupling coupling;
+};
+ExchangeCase sheared_exchange(const std::vector<double>& heights_m, FluidVelocityAtGrain rule) {
+  World w = testing::empty_world({0, 0, 0}, {0.01, 0.01, 0.03}, {0, 0, -kG});
+  std::mt19937_64 rng(3);
+  for (std::size_t i = 0; i < heights_m.size(); ++i) {
+    BodyInit init;
+    init.position = {0.001 + 0.001 * static_cast<double>(i), 0.005, heights_m[i]};
+    init.velocity = {0.05 * static_cast<double>(i % 3), 0.01, -0.02};
+    init.orientation = testing::random_orientation(rng);
+    init.frozen = i % 4 == 3;
+    add_body(w, testing::beach_sand(0.6e-3), kQuartz, init);
+  }
+  CouplingSettings s;
+  s.velocity_at_grain = rule;
+  FluidColumn column(water_column(20, 1e-3, true));
+  auto u = column.velocity();
+  for (std::size_t k = 0; k < u.size(); ++k) u[k] = 0.04 * static_cast<double>(k * k);
+  FluidCoupling f(std::move(column), FreeStream::sine(1.0, 0.5), s);
+  f.attach(w);
+  return {std::move(w), std::move(f)};
+}
+
+TEST(InterpolatedVelocity, GrainsAtSlabCentresFeelAndMoveTheFluidExactlyAsUnderTheCentreOfMassRule) {
+  std::vector<double> z;
+  for (int k = 0; k < 8; ++k) z.push_back((static_cast<double>(2 * k + 1) + 0.5) * 1e-3);  // centres of slabs 1, 3, …
+  ExchangeCase cm = sheared_exchange(z, FluidVelocityAtGrain::cm_slab);
+  ExchangeCase in = sheared_exchange(z, FluidVelocityAtGrain::interpolated);
+  for (int step = 0; step < 3; ++step) {  // the same positions: only the fluid and the forces evolve
+    for (ExchangeCase* c : {&cm, &in}) {
+      start_forces_with_gravity(c->world);
+      c->coupling.exchange(c->world, 0.1 + 1e-4 * step, 1e-4);
+    }
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      EXPECT_EQ(in.world.bodies.force[i].x, cm.world.bodies.force[i].x) << "grain " << i;
+      EXPECT_EQ(in.world.bodies.force[i].z, cm.world.bodies.force[i].z) << "grain " << i;
+    }
+    for (std::size_t k = 0; k < 20; ++k)
+      EXPECT_EQ(in.coupling.column().velocity()[k], cm.coupling.column().velocity()[k]) << "slab " << k;
+    EXPECT_EQ(in.coupling.force_on_fixed_bodies_N(), cm.coupling.force_on_fixed_bodies_N());
+  }
+}
+
+TEST(InterpolatedVelocity, AGrainBetweenTwoSlabCentresIsDraggedByTheLinearMixOfTheirVelocities) {
+  // One free grain a quarter of a slab above the centre of slab 4 (then below it), and an exchange that does
+  // not step the fluid (dt = 0): its x force is the pressure gradient's ρ V G plus the drag β(|w|) w with
+  // w = ¾ u_4 + ¼ u_5 − v_x (then ¼ u_3 + ¾ u_4 − v_x), c* of its CM slab (4), the drag law of eqs. 2.10–2.11
+  // written out here.
+  struct Where {
+    double z_m;
+    std::size_t lower;
+    double upper_weight;
+  };
+  for (const Where at : {Where{4.75e-3, 4, 0.25}, Where{4.25e-3, 3, 0.75}}) {
+    ExchangeCase c = sheared_exchange({at.z_m}, FluidVelocityAtGrain::interpolated);
+    start_forces_with_gravity(c.world);
+    c.coupling.exchange(c.world, 0.0, 0.0);  // G = dU/dt at t = 0 of the sine: 2π/T · 1 m/s
+    const Bodies& b = c.world.bodies;
+    const auto u = c.coupling.column().velocity();
+    const double u_g = (1.0 - at.upper_weight) * u[at.lower] + at.upper_weight * u[at.lower + 1];
+    const Vec3 slip = Vec3{u_g, 0.0, 0.0} - b.velocity[0];
+    const double d = std::cbrt(6.0 * b.volume[0] / std::numbers::pi), area = std::numbers::pi * d * d / 4.0;
+    const double conc = b.volume[0] / (0.01 * 0.01 * 1e-3);
+    const double cstar = std::pow(1.0 - conc - conc * conc / 3.0, -2.5), w = norm(slip);
+    const double beta = 0.5 * kRho * area * cstar * (24.0 * kNu / d + 4.0 * std::sqrt(kNu * w / d) + 0.4 * w);
+    const double pressure = kRho * b.volume[0] * 2.0 * std::numbers::pi / 0.5;
+    EXPECT_NEAR(b.force[0].x, beta * slip.x + pressure, 1e-12 * std::abs(beta * slip.x)) << "z = " << at.z_m;
+    EXPECT_NEAR(b.force[0].y, beta * slip.y, 1e-12 * std::abs(beta * slip.y)) << "z = " << at.z_m;
+    ASSERT_GT(std::abs(u[at.lower + 1] - u[at.lower]), 0.2) << "the two slabs flow differently";
+    // The CM rule would have used u_4 alone: a different force.
+    EXPECT_GT(std::abs(b.force[0].x - (beta * (u[4] - b.velocity[0].x) + pressure)), 1e-3 * std::abs(b.force[0].x));
+  }
 }
 
 TEST(Coupling, AGrainAboveTheColumnAndEmptySlabsStayFinite) {

@@ -3,6 +3,7 @@
 // every slab obeys its own backward-Euler balance with the face stresses of SPEC §4.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <random>
@@ -130,6 +131,47 @@ TEST(FluidMomentum, EverySlabObeysItsBackwardEulerBalanceWithLaggedEddyViscosity
       EXPECT_NEAR(lhs, rhs, 1e-10 * scale) << "slab " << k << (top == FluidTop::free_stream ? ", free-stream top" : "");
     }
   }
+}
+
+TEST(FluidMomentum, GrainTermsCouplingNeighbouringSlabsEnterEachSlabsBalanceAsStated) {
+  // Grains between two slab centres (weights 1 − w and w) add symmetric tridiagonal inertia a_kl and drag b_kl:
+  // ρ ε_k Δz (u_k' − u_k)/dt + Σ_l a_kl (u_l' − u_l)/dt = ε_k Δz ρ G + τ'_{k+½} − τ'_{k−½} + S_k − Σ_l b_kl u_l'.
+  // Laminar, so that τ' = ρ ε ν ∂u'/∂z is what the column reports after the step.
+  std::mt19937 rng(31);
+  FluidColumn f = random_column(FluidTop::stress_free, false, rng);
+  const std::size_t n = f.slabs();
+  std::vector<double> a(n, 0.0), b(n, 0.0), a_up(n - 1, 0.0), b_up(n - 1, 0.0);
+  std::uniform_real_distribution<double> u01;
+  for (int grain = 0; grain < 80; ++grain) {
+    const auto l = static_cast<std::size_t>(u01(rng) * static_cast<double>(n - 1));
+    const double w = u01(rng), ag = 0.5 * u01(rng), bg = 40.0 * u01(rng);
+    a[l] += (1 - w) * (1 - w) * ag, a[l + 1] += w * w * ag, a_up[l] += (1 - w) * w * ag;
+    b[l] += (1 - w) * (1 - w) * bg, b[l + 1] += w * w * bg, b_up[l] += (1 - w) * w * bg;
+  }
+  const double dt = 2e-3, g = -0.7, dz = f.dz(), rho = f.settings().density_kg_per_m3;
+  const std::vector<double> s = random_sources(n, rng);
+  const std::vector<double> u0(f.velocity().begin(), f.velocity().end());
+  f.advance(dt, g, s, 0.0, a, b, a_up, b_up);
+  const std::vector<double> u1(f.velocity().begin(), f.velocity().end());
+  const std::vector<double> tau = f.shear_stress_Pa();
+  const auto at = [&](const std::vector<double>& diag, const std::vector<double>& up, const std::vector<double>& u,
+                      std::size_t k) {
+    double sum = diag[k] * u[k];
+    if (k > 0) sum += up[k - 1] * u[k - 1];
+    if (k + 1 < n) sum += up[k] * u[k + 1];
+    return sum;
+  };
+  double largest_coupling = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double eps = 1.0 - f.concentration()[k];
+    const double lhs = rho * eps * dz * (u1[k] - u0[k]) / dt + (at(a, a_up, u1, k) - at(a, a_up, u0, k)) / dt;
+    const double rhs = eps * dz * rho * g + tau[k + 1] - tau[k] + s[k] - at(b, b_up, u1, k);
+    const double scale = std::abs(lhs) + std::abs(tau[k + 1]) + std::abs(tau[k]) + std::abs(s[k]) +
+                         std::abs(at(b, b_up, u1, k));
+    EXPECT_NEAR(lhs, rhs, 1e-10 * scale) << "slab " << k;
+    if (k + 1 < n) largest_coupling = std::max(largest_coupling, std::abs(b_up[k] * u1[k + 1]));
+  }
+  EXPECT_GT(largest_coupling, 1.0) << "the neighbour terms were large enough to matter";
 }
 
 TEST(FluidMomentum, ReportedFaceStressesAreThoseOfTheCurrentState) {

@@ -405,6 +405,8 @@ TEST(ErrorCatalogue, FluidValuesOutOfRangeOrForTheWrongForcingAreRefusedNamingTh
        "case.toml:2: `fluid.top`: \"free_stream\" needs a [fluid.free_stream] with a kind other than \"none\""},
       {"[fluid]\nconcentration_rule = \"cm\"\n",
        "case.toml:2: `fluid.concentration_rule`: \"cm\" is not one of \"centre_of_mass\", \"volume_slice\""},
+      {"[fluid]\nvelocity_at_grain = \"centre\"\n",
+       "case.toml:2: `fluid.velocity_at_grain`: \"centre\" is not one of \"cm_slab\", \"interpolated\""},
       {"[fluid]\n[fluid.free_stream]\nkind = \"wave\"\n",
        "case.toml:3: `fluid.free_stream.kind`: \"wave\" is not one of \"none\", \"sine\", \"half_sine_pulse\", "
        "\"series\", "

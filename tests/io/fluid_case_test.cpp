@@ -33,6 +33,7 @@ top = "free_stream"
 added_mass_coefficient = 0.6
 concentration_cap = 0.7
 concentration_rule = "volume_slice"
+velocity_at_grain = "interpolated"
 [fluid.free_stream]
 kind = "series"
 file = ")" + series_file + R"("
@@ -51,6 +52,7 @@ void expect_same_fluid(const FluidSpec& a, const FluidSpec& b) {
   EXPECT_EQ(a.coupling.added_mass_coefficient, b.coupling.added_mass_coefficient);
   EXPECT_EQ(a.coupling.concentration_cap, b.coupling.concentration_cap);
   EXPECT_EQ(a.coupling.rule, b.coupling.rule);
+  EXPECT_EQ(a.coupling.velocity_at_grain, b.coupling.velocity_at_grain);
   EXPECT_EQ(a.free_stream.kind, b.free_stream.kind);
   EXPECT_EQ(a.free_stream.amplitude_m_per_s, b.free_stream.amplitude_m_per_s);
   EXPECT_EQ(a.free_stream.period_s, b.free_stream.period_s);
@@ -80,6 +82,7 @@ TEST(FluidCase, EveryFluidKeyIsReadAndTheSeriesFileLoaded) {
   EXPECT_EQ(f.coupling.added_mass_coefficient, 0.6);
   EXPECT_EQ(f.coupling.concentration_cap, 0.7);
   EXPECT_EQ(f.coupling.rule, ConcentrationRule::volume_slice);
+  EXPECT_EQ(f.coupling.velocity_at_grain, FluidVelocityAtGrain::interpolated);
   EXPECT_EQ(f.free_stream.kind, FreeStreamKind::series);
   EXPECT_EQ(f.free_stream.series_time_s, (std::vector<double>{0.0, 0.5, 1.0}));
   EXPECT_EQ(f.free_stream.series_velocity_m_per_s, (std::vector<double>{0.0, 0.4, -0.2}));

@@ -68,6 +68,14 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   part_inertia_.assign(parts * n, 0.0);
   part_drag_.assign(parts * n, 0.0);
   part_fixed_x_.assign(parts, 0.0);
+  const bool interpolate = s_.velocity_at_grain == FluidVelocityAtGrain::interpolated;
+  if (interpolate) {
+    upper_weight_.resize(b.size());
+    part_inertia_up_.assign(parts * n, 0.0);
+    part_drag_up_.assign(parts * n, 0.0);
+    inertia_up_.assign(n - 1, 0.0);
+    drag_up_.assign(n - 1, 0.0);
+  }
   bad_body_.assign(parts, b.size());
 
   auto u = column_.velocity();
@@ -76,7 +84,9 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   // step; and each slab's implicit terms. For a grain of effective mass M = m + α (α = ρ V c_m, φ = m/M)
   // feeling the other x forces F, the fluid receives −φ [β (u' − u_s) + α ∂u/∂t'] + (α/M) F once the grain's
   // own added-mass acceleration is eliminated (eq. 2.9 solved for du_s/dt).
-  const auto first_pass = [&](std::size_t i0, std::size_t i1, double* source, double* inertia, double* drag) {
+  const auto first_pass = [&](std::size_t i0, std::size_t i1, double* source, double* inertia, double* drag,
+                              double* inertia_up, double* drag_up) {
+    if (interpolate) return first_pass_interpolated(w, i0, i1, source, inertia, drag, inertia_up, drag_up);
     for (std::size_t i = i0; i < i1; ++i) {
       const std::size_t k = slab_of(b.position[i].z, dz, n);
       // A grain above the column (while a bed dropped from higher up settles) is in water that the column
@@ -106,6 +116,7 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   };
   // Pass 2: drag at the new fluid velocity and the added mass of its acceleration.
   const auto second_pass = [&](std::size_t i0, std::size_t i1, double& fixed_x, std::size_t& bad) {
+    if (interpolate) return second_pass_interpolated(w, i0, i1, fixed_x, bad);
     for (std::size_t i = i0; i < i1; ++i) {
       const std::size_t k = slab_[i];
       const double alpha = rho * b.volume[i] * cm;
@@ -138,17 +149,31 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
         correction_[k] = concentration_correction(c[k]);
       }
     }
-    first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off);
+    first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off,
+               interpolate ? part_inertia_up_.data() + off : nullptr, interpolate ? part_drag_up_.data() + off : nullptr);
 #pragma omp barrier
 #pragma omp single
     {
       sum_parts(source_, part_source_);
       sum_parts(inertia_, part_inertia_);
       sum_parts(drag_, part_drag_);
+      if (interpolate) {  // the parts' entry k is the pair (k, k + 1); entry n − 1 stays 0
+        for (std::size_t k = 0; k + 1 < n; ++k) {
+          inertia_up_[k] = drag_up_[k] = 0.0;
+          for (std::size_t p = 0; p < parts; ++p) {
+            inertia_up_[k] += part_inertia_up_[p * n + k];
+            drag_up_[k] += part_drag_up_[p * n + k];
+          }
+        }
+      }
       if (dt > 0.0) {
         std::copy(u.begin(), u.end(), previous_u_.begin());
         try {  // an exception must not leave the parallel region: kept and thrown after it
-          column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
+          if (interpolate)
+            column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_,
+                            inertia_up_, drag_up_);
+          else
+            column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
         } catch (...) {
           failure = std::current_exception();
         }

@@ -13,12 +13,19 @@
 
 namespace sheetflow {
 
+// Which fluid velocity a grain feels (and which slabs its drag and added-mass reaction go to).
+enum class FluidVelocityAtGrain {
+  cm_slab,       // that of the slab holding its CM (the paper's rule, SPEC §5)
+  interpolated,  // linear in z between the centres of the two slabs around its CM; its reaction shared alike
+};
+
 struct CouplingSettings {
   double added_mass_coefficient = 0.5;  // c_m (Batchelor 1967)
   // Slab concentrations are capped here for the fluid fraction and c* (the CM rule can overfill a slab;
   // c* diverges at c ≈ 0.791).
   double concentration_cap = 0.74;
   ConcentrationRule rule = ConcentrationRule::centre_of_mass;
+  FluidVelocityAtGrain velocity_at_grain = FluidVelocityAtGrain::cm_slab;
 };
 
 class FluidCoupling {
@@ -55,6 +62,10 @@ class FluidCoupling {
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
   // drag_of_ from d_n_ (after attach, and after a checkpoint restores d_n_).
   void derive_drag_constants();
+  // The two passes of exchange() for FluidVelocityAtGrain::interpolated (coupling/interpolated_exchange.cpp).
+  void first_pass_interpolated(World& w, std::size_t i0, std::size_t i1, double* source, double* inertia,
+                               double* drag, double* inertia_up, double* drag_up);
+  void second_pass_interpolated(World& w, std::size_t i0, std::size_t i1, double& fixed_x, std::size_t& bad) const;
   FluidColumn column_;
   FreeStream free_stream_;
   CouplingSettings s_;
@@ -63,12 +74,14 @@ class FluidCoupling {
   std::vector<double> d_n_;    // volume-equivalent diameter of each body, m
   std::vector<GrainDrag> drag_of_;  // each body's drag-law constants
   std::vector<double> beta_;   // drag factor β of each body in this exchange, kg/s
-  std::vector<std::size_t> slab_;  // CM slab of each body in this exchange
+  std::vector<std::size_t> slab_;  // CM slab of each body in this exchange; interpolated: the lower of its two
+  std::vector<double> upper_weight_;  // interpolated: the weight of slab_ + 1 (0: slab_ alone)
+  std::vector<double> inertia_up_, drag_up_;  // interpolated: the grain terms between slabs k and k + 1
   double fixed_force_x_ = 0.0;
   double pressure_gradient_ = 0.0;  // G of the last exchange, m/s^2
   // Per-thread slab sums of the concentration and of pass 1 ([thread][slab]), fluid force on fixed bodies and first body with a
   // non-finite force of pass 2 ([thread]); kept between exchanges.
-  std::vector<double> part_c_, part_source_, part_inertia_, part_drag_, part_fixed_x_;
+  std::vector<double> part_c_, part_source_, part_inertia_, part_drag_, part_fixed_x_, part_inertia_up_, part_drag_up_;
   std::vector<std::size_t> bad_body_;
 };
 

@@ -87,11 +87,23 @@ void FluidColumn::advance(double dt, double g, std::span<const double> source, d
 
 void FluidColumn::advance(double dt, double g, std::span<const double> source, double u_top,
                           std::span<const double> inertia, std::span<const double> drag) {
+  advance(dt, g, source, u_top, inertia, drag, {}, {});
+}
+
+void FluidColumn::advance(double dt, double g, std::span<const double> source, double u_top,
+                          std::span<const double> inertia, std::span<const double> drag,
+                          std::span<const double> inertia_up, std::span<const double> drag_up) {
   const std::size_t n = slabs();
   for (const auto* extra : {&inertia, &drag}) {
     if (!extra->empty() && extra->size() != n)
       throw std::invalid_argument("fluid column: " + std::to_string(extra->size()) + " grain terms for " +
                                   std::to_string(n) + " slabs; give one per slab or none");
+  }
+  for (const auto* extra : {&inertia_up, &drag_up}) {
+    if (!extra->empty() && extra->size() + 1 != n)
+      throw std::invalid_argument("fluid column: " + std::to_string(extra->size()) +
+                                  " grain terms between neighbouring slabs for " + std::to_string(n) +
+                                  " slabs; give one per pair of neighbours or none");
   }
   require_positive(dt, "time step dt", "the fluid step in seconds");
   require_finite(g, "pressure gradient G");
@@ -131,6 +143,16 @@ void FluidColumn::advance(double dt, double g, std::span<const double> source, d
     super_[k] = -dt * d[k + 1];
     diag_[k] = m + a + dt * (d[k] + d[k + 1] + b);
     rhs_[k] = (m + a) * u_[k] + dt * (m * g + (source.empty() ? 0.0 : source[k]));
+  }
+  // Grain terms between slabs k and k+1 (symmetric): a_k,k+1 (u' − u) of the neighbour on the left, b u' too.
+  if (!inertia_up.empty() || !drag_up.empty()) {
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const double a = inertia_up.empty() ? 0.0 : inertia_up[k], b = drag_up.empty() ? 0.0 : drag_up[k];
+      super_[k] += a + dt * b;
+      sub_[k + 1] += a + dt * b;
+      rhs_[k] += a * u_[k + 1];
+      rhs_[k + 1] += a * u_[k];
+    }
   }
   if (s_.top == FluidTop::free_stream) rhs_[n - 1] += dt * d[n] * u_top;
   solve_tridiagonal(sub_, diag_, super_, rhs_, u_, work_);

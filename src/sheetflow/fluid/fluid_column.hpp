@@ -55,6 +55,15 @@ class FluidColumn {
                double u_top_m_per_s, std::span<const double> added_inertia_kg_per_m2,
                std::span<const double> drag_kg_per_m2_s);
 
+  // The same with grain terms that couple neighbouring slabs (a grain feeling a velocity interpolated between
+  // two slab centres): symmetric tridiagonal a and b given by their diagonals and their upper diagonals
+  // (entry (k, k+1), n − 1 of them, or empty for none), so that
+  // ρ ε_k Δz (u_k' − u_k)/dt + Σ_l a_kl (u_l' − u_l)/dt = ε_k Δz ρ G + τ'_{k+½} − τ'_{k−½} + S_k − Σ_l b_kl u_l'.
+  void advance(double dt, double pressure_gradient_m_per_s2, std::span<const double> source_N_per_m2,
+               double u_top_m_per_s, std::span<const double> added_inertia_kg_per_m2,
+               std::span<const double> drag_kg_per_m2_s, std::span<const double> added_inertia_upper_kg_per_m2,
+               std::span<const double> drag_upper_kg_per_m2_s);
+
   // Face quantities, face j at z = j Δz, j = 0 (the wall) … slabs() (the top), from the current state.
   std::vector<double> mixing_length_m() const;  // l_j, 0 on the wall face; all 0 if mixing_length off
   // ν_t,j = l_j² |∂u/∂z|_j: 0 on the wall (l_0 = 0) and on a stress-free top; on a free-stream top

@@ -226,6 +226,8 @@ void read_fluid(TomlTableReader& t, FluidSpec& f, const std::string& base_dir) {
   k.concentration_cap = t.number("concentration_cap", k.concentration_cap);
   const auto rule = t.choice("concentration_rule", {"centre_of_mass", "volume_slice"}).value_or("centre_of_mass");
   k.rule = rule == "volume_slice" ? ConcentrationRule::volume_slice : ConcentrationRule::centre_of_mass;
+  const auto at_grain = t.choice("velocity_at_grain", {"cm_slab", "interpolated"}).value_or("cm_slab");
+  k.velocity_at_grain = at_grain == "interpolated" ? FluidVelocityAtGrain::interpolated : FluidVelocityAtGrain::cm_slab;
   t.require(c.slab_thickness_m > 0.0, "slab_thickness_m", "must be positive (m; the paper uses 0.001)");
   t.require(c.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; water is 1000)");
   t.require(c.kinematic_viscosity_m2_per_s > 0.0, "kinematic_viscosity_m2_per_s", "must be positive (m^2/s; water is 1e-6)");
@@ -532,7 +534,9 @@ std::string write_case_toml(const CaseSpec& c) {
                       {"top", col.top == FluidTop::free_stream ? "free_stream" : "stress_free"},
                       {"added_mass_coefficient", cp.added_mass_coefficient},
                       {"concentration_cap", cp.concentration_cap},
-                      {"concentration_rule", cp.rule == ConcentrationRule::volume_slice ? "volume_slice" : "centre_of_mass"}};
+                      {"concentration_rule", cp.rule == ConcentrationRule::volume_slice ? "volume_slice" : "centre_of_mass"},
+                      {"velocity_at_grain",
+                       cp.velocity_at_grain == FluidVelocityAtGrain::interpolated ? "interpolated" : "cm_slab"}};
     const auto& fs = f->free_stream;
     toml::table stream;
     switch (fs.kind) {
