@@ -148,9 +148,9 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the friction calibration, two slab-resolution
-  // sweeps, Slurm's tiny one
-  ASSERT_EQ(example_sweeps().size(), 8u);
+  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details, the friction calibration, two
+  // slab-resolution sweeps, Slurm's tiny one
+  ASSERT_EQ(example_sweeps().size(), 9u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -202,6 +202,22 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
     const bool reference = k.name.find("reference") != std::string::npos;
     EXPECT_EQ(changed, reference ? 0 : 1) << k.name;
     EXPECT_EQ(sphere, k.name.find("spheres") != std::string::npos || k.name.rfind("rolling", 0) == 0) << k.name;
+  }
+}
+
+TEST(Examples, TheSetupSweepChangesTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
+  const SweepPlan s = example_sweep("critical_angle_setup.sweep.toml");
+  ASSERT_EQ(s.cases.size(), 40u);
+  const CaseSpec base = figure3_case();
+  for (const SweepCase& k : s.cases) {
+    const CaseSpec c = read_case_text(k.case_toml, k.name);
+    const bool rough = c.fixed_layer.ball_diameter_m > 0.0, row = c.fixed_row.ball_diameter_m > 0.0;
+    const bool deep = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == base.domain.length_x_m;
+    const bool wide = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == 2 * base.domain.length_x_m;
+    EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << k.name;
+    EXPECT_EQ(rough + deep + wide, k.name.find("reference") != std::string::npos ? 0 : 1) << k.name;
+    EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << k.name;
+    EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << k.name;
   }
 }
 
