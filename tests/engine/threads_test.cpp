@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <optional>
 
 #include "../testing/scene.hpp"
@@ -23,7 +24,8 @@ struct ThreadedRun {
 };
 
 // wet: the grains in a 20-slab column of water under a strong wave (the fluid exchange is threaded too).
-ThreadedRun run_with_threads(int threads, int steps, bool wet = false) {
+ThreadedRun run_with_threads(int threads, int steps, bool wet = false,
+                             FluidVelocityAtGrain rule = FluidVelocityAtGrain::cm_slab) {
   LinearSpringDashpotParams p;
   p.normal_stiffness = 8000.0;
   EngineOptions o{1.0e-6, 0.2 * 2.0 * r1, {}};
@@ -32,7 +34,9 @@ ThreadedRun run_with_threads(int threads, int steps, bool wet = false) {
   if (wet) {
     FluidColumnSettings column;
     column.slabs = 20;
-    fluid.emplace(FluidColumn(column), FreeStream::sine(2.0, 0.02), CouplingSettings{});
+    CouplingSettings coupling;
+    coupling.velocity_at_grain = rule;
+    fluid.emplace(FluidColumn(column), FreeStream::sine(2.0, 0.02), coupling);
   }
   ThreadedRun r{Simulation(testing::tumbling_grains(r1), ContactLaw{LinearSpringDashpot{p}}, o, std::move(fluid))};
   for (int done = 0; done < steps; done += 100) {
@@ -58,8 +62,8 @@ TEST(Threads, TwoThreadsTwiceGiveTheSameRunBitForBit) {
   }
 }
 
-TEST(Threads, OneAndTwoThreadsMoveGrainsAndWaterAlikeUnderAWave) {
-  const ThreadedRun one = run_with_threads(1, 15000, true), two = run_with_threads(2, 15000, true);
+void expect_one_and_two_threads_alike_under_a_wave(FluidVelocityAtGrain rule, int steps = 15000) {
+  const ThreadedRun one = run_with_threads(1, steps, true, rule), two = run_with_threads(2, steps, true, rule);
   double worst = 0.0;
   for (std::size_t i = 0; i < one.sim.world().bodies.size(); ++i)
     worst = std::max(worst, norm(one.sim.world().bodies.position[i] - two.sim.world().bodies.position[i]));
@@ -71,7 +75,25 @@ TEST(Threads, OneAndTwoThreadsMoveGrainsAndWaterAlikeUnderAWave) {
     moved = std::max(moved, std::abs(u1[k]));
   }
   EXPECT_GT(moved, 0.1) << "the wave moved the water";
+  double du = 0.0;
+  for (std::size_t k = 0; k < u1.size(); ++k) du = std::max(du, std::abs(u1[k] - u2[k]));
+  std::cout << "after " << steps << " steps: grains " << worst << " m apart, water " << du << " m/s\n";
   EXPECT_NEAR(one.sim.fluid()->force_on_fixed_bodies_N(), two.sim.fluid()->force_on_fixed_bodies_N(), 1e-12);
+}
+
+TEST(Threads, OneAndTwoThreadsMoveGrainsAndWaterAlikeUnderAWave) {
+  expect_one_and_two_threads_alike_under_a_wave(FluidVelocityAtGrain::cm_slab);
+}
+
+TEST(Threads, OneAndTwoThreadsAlsoAgreeWithTheFluidVelocityInterpolatedAtTheGrains) {
+  // The two thread counts differ by round-off that the colliding grains amplify: 2e-15 m after 5 000 steps,
+  // 2e-12 m after 10 000, 7e-10 m after 15 000 in this bed (the CM rule's: 8e-13 m after 15 000), so the
+  // comparison is made after 10 000 steps, where either is still round-off.
+  expect_one_and_two_threads_alike_under_a_wave(FluidVelocityAtGrain::interpolated, 10000);
+  const ThreadedRun a = run_with_threads(2, 3000, true, FluidVelocityAtGrain::interpolated);
+  const ThreadedRun b = run_with_threads(2, 3000, true, FluidVelocityAtGrain::interpolated);
+  for (std::size_t i = 0; i < a.sim.world().bodies.size(); ++i)
+    EXPECT_EQ(a.sim.world().bodies.position[i], b.sim.world().bodies.position[i]) << "two threads twice, body " << i;
 }
 
 TEST(Threads, OneAndTwoThreadsFollowTheSameMotion) {
