@@ -63,7 +63,7 @@ top = "stress_free"                # no stress through the top
 added_mass_coefficient = 0.5       # c_m
 concentration_cap = 0.74           # cap of the slab concentrations (c* diverges at 0.791)
 concentration_rule = "centre_of_mass"   # the paper's rule
-velocity_at_grain = "cm_slab"      # the paper's rule: the CM slab's u; "interpolated": between slab centres
+{velocity_at_grain}
 
 [fluid.free_stream]
 kind = "sine"                      # continuous U_inf = U sin(2 pi t / T) after settling
@@ -94,15 +94,21 @@ SLABS_1MM = ('slabs = 40                         # 40 slabs of 1 mm\n'
              'slab_thickness_m = 0.001           # m')
 SLABS_05MM = ('slabs = 80                         # 80 slabs of 0.5 mm: the resolution check (SPEC section 4)\n'
               'slab_thickness_m = 0.0005          # m')
+AT_CM_SLAB = 'velocity_at_grain = "cm_slab"      # the paper\'s rule: the CM slab\'s u; "interpolated": between slab centres'
+AT_INTERPOLATED = ('velocity_at_grain = "interpolated" # u interpolated between the two nearest slab centres (docs/MODEL.md),\n'
+                   '                                   # not the paper\'s CM-slab rule')
+# The fluid velocity interpolated at each grain's centre (docs/MODEL.md "a settled bed can lock").
+VARIANT_INTERPOLATED = ("\n# The coupling option: composites_slope0 with the fluid velocity interpolated at each grain's centre instead of\n"
+                        "# the paper's CM-slab rule, the same bed (same seed) and wave; compare its cycles.csv with composites_slope0's.")
 # The resolution check of SPEC section 4: the composites' flat bed again with slabs half as thick.
 VARIANT_05MM = ("\n# The vertical-resolution check: composites_slope0 with 80 slabs of 0.5 mm instead of 40 of 1 mm, the\n"
                 "# same bed (same seed) and wave; compare its cycles.csv with composites_slope0's.")
 
 
-def write(here, name, shape, slope, slab_keys=SLABS_1MM, variant=""):
+def write(here, name, shape, slope, slab_keys=SLABS_1MM, variant="", velocity_at_grain=AT_CM_SLAB):
     with open(os.path.join(here, name + ".toml"), "w") as f:
         f.write(TEMPLATE.format(shape=shape, slope=slope, name=name, shape_keys=SHAPES[shape], slab_keys=slab_keys,
-                                variant=variant))
+                                variant=variant, velocity_at_grain=velocity_at_grain))
     print(name)
 
 
@@ -112,6 +118,8 @@ def main():
         for tag, slope in SLOPES:
             write(here, f"{shape}_slope{tag}", shape, slope)
     write(here, "composites_slope0_slabs0.5mm", "composites", 0.0, SLABS_05MM, VARIANT_05MM)
+    write(here, "composites_slope0_interpolated", "composites", 0.0, variant=VARIANT_INTERPOLATED,
+          velocity_at_grain=AT_INTERPOLATED)
 
 
 if __name__ == "__main__":
