@@ -38,7 +38,8 @@ class FluidCoupling {
 
   // One exchange of momentum for time t_s, after contacts and gravity are in (SPEC §5, eq. 2.9): buoyancy
   // −ρ V g (g the world gravity, tilted for a bed slope), pressure gradient ρ V G x̂, drag β (u − u_s) and
-  // added mass ρ V c_m ∂u_k/∂t x̂ from the body's CM slab k. With dt_s > 0 the fluid advances by dt_s in the
+  // added mass ρ V c_m ∂u_k/∂t x̂ from the body's CM slab k (or, with velocity_at_grain = interpolated, from
+  // u and ∂u/∂t interpolated between the two slab centres around the CM). With dt_s > 0 the fluid advances by dt_s in the
   // same call, implicitly in the grains' drag and added-mass reaction (so that a packed slab cannot make it
   // unstable), and the grains then feel the new u_k and ∂u_k/∂t: what they gain the fluid loses, exactly.
   // G is the mean of dU∞/dt over (t_s − dt_s, t_s], so that a frictionless fluid follows U∞ exactly. With
