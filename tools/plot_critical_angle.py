@@ -62,6 +62,14 @@ def stats(values):
     return v.mean(), (v.std(ddof=1) if v.size > 1 else 0.0), v.size
 
 
+
+def pi_fraction(gamma2_over_pi):
+    """gamma2 / pi as a reduced fraction of pi with denominator 8 or less: "π/8", "π/4", "3π/8", "π"."""
+    from fractions import Fraction
+    f = Fraction(gamma2_over_pi).limit_denominator(8)
+    num = "" if f.numerator == 1 else str(f.numerator)
+    return f"{num}π" if f.denominator == 1 else f"{num}π/{f.denominator}"
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -122,7 +130,7 @@ def main():
     if len(series) == 1:
         pts = next(iter(series.values()))
         top = ax.secondary_xaxis("top")
-        top.set_xticks([p[0] for p in pts], [f"{8 * p[5]:.0f}π/8" for p in pts])
+        top.set_xticks([p[0] for p in pts], [pi_fraction(p[5]) for p in pts])
         top.tick_params(direction="in", labelsize=7)
         top.set_xlabel(f"$\\gamma_2$ of the composites ($R_2/R_1$ = {next(iter(series)):g})", fontsize=8)
         ax.tick_params(top=False)
