@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sheetflow_binary.hpp"
@@ -186,12 +187,17 @@ TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
 SweepPlan example_sweep(const char* file) { return expand_sweep(read_sweep_file((examples_dir / file).string())); }
 CaseSpec figure3_case() { return read_case_file((examples_dir / "critical_angle" / "figure3.toml").string()); }
 
+// The cases of a shipped sweep file with their names, each read as the sweep reads it; expects their number.
+std::vector<std::pair<std::string, CaseSpec>> sweep_cases(const char* file, std::size_t expected) {
+  std::vector<std::pair<std::string, CaseSpec>> cases;
+  for (const SweepCase& k : example_sweep(file).cases) cases.emplace_back(k.name, read_case_text(k.case_toml, k.name));
+  EXPECT_EQ(cases.size(), expected) << file;
+  return cases;
+}
+
 TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
-  const SweepPlan s = example_sweep("critical_angle_sensitivity.sweep.toml");
-  ASSERT_EQ(s.cases.size(), 60u);
   const CaseSpec base = figure3_case();
-  for (const SweepCase& k : s.cases) {
-    const CaseSpec c = read_case_text(k.case_toml, k.name);
+  for (const auto& [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 60u)) {
     ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u);
     const bool sphere = c.critical_angle->gamma2_rad[0] == 0.0;
     // How many settings differ from figure 3's: hold time, failure criterion, hidden caps, rolling resistance.
@@ -199,55 +205,46 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
                         (c.critical_angle->failure_displacement != base.critical_angle->failure_displacement) +
                         (c.contact.hidden_cap_filter != base.contact.hidden_cap_filter) +
                         (c.material.contact.rolling_friction != base.material.contact.rolling_friction);
-    const bool reference = k.name.find("reference") != std::string::npos;
-    EXPECT_EQ(changed, reference ? 0 : 1) << k.name;
-    EXPECT_EQ(sphere, k.name.find("spheres") != std::string::npos || k.name.rfind("rolling", 0) == 0) << k.name;
+    const bool reference = name.find("reference") != std::string::npos;
+    EXPECT_EQ(changed, reference ? 0 : 1) << name;
+    EXPECT_EQ(sphere, name.find("spheres") != std::string::npos || name.rfind("rolling", 0) == 0) << name;
   }
 }
 
 TEST(Examples, TheSetupSweepChangesTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
-  const SweepPlan s = example_sweep("critical_angle_setup.sweep.toml");
-  ASSERT_EQ(s.cases.size(), 40u);
   const CaseSpec base = figure3_case();
-  for (const SweepCase& k : s.cases) {
-    const CaseSpec c = read_case_text(k.case_toml, k.name);
+  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
     const bool rough = c.fixed_layer.ball_diameter_m > 0.0, row = c.fixed_row.ball_diameter_m > 0.0;
     const bool deep = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == base.domain.length_x_m;
     const bool wide = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == 2 * base.domain.length_x_m;
-    EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << k.name;
-    EXPECT_EQ(rough + deep + wide, k.name.find("reference") != std::string::npos ? 0 : 1) << k.name;
-    EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << k.name;
-    EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << k.name;
+    EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << name;
+    EXPECT_EQ(rough + deep + wide, name.find("reference") != std::string::npos ? 0 : 1) << name;
+    EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
+    EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << name;
   }
 }
 
 TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {
-  const SweepPlan s = example_sweep("figure3_ratio2_3.sweep.toml");
-  ASSERT_EQ(s.cases.size(), 25u);
   const CaseSpec base = figure3_case();
-  for (const SweepCase& k : s.cases) {
-    const CaseSpec c = read_case_text(k.case_toml, k.name);
-    ASSERT_EQ(c.critical_angle->r2_over_r1.size(), 1u) << k.name;
-    EXPECT_NEAR(c.critical_angle->r2_over_r1[0], 2.0 / 3.0, 1e-15) << k.name;
-    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u) << k.name;
-    EXPECT_GT(c.critical_angle->gamma2_rad[0], 0.0) << "composites only: " << k.name;
-    EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << k.name;
-    EXPECT_EQ(c.critical_angle->step_deg, base.critical_angle->step_deg) << k.name;
+  for (const auto& [name, c] : sweep_cases("figure3_ratio2_3.sweep.toml", 25u)) {
+    ASSERT_EQ(c.critical_angle->r2_over_r1.size(), 1u) << name;
+    EXPECT_NEAR(c.critical_angle->r2_over_r1[0], 2.0 / 3.0, 1e-15) << name;
+    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u) << name;
+    EXPECT_GT(c.critical_angle->gamma2_rad[0], 0.0) << "composites only: " << name;
+    EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
+    EXPECT_EQ(c.critical_angle->step_deg, base.critical_angle->step_deg) << name;
   }
 }
 
 TEST(Examples, TheFrictionCalibrationVariesOnlyTheSpheresFriction) {
-  const SweepPlan s = example_sweep("sphere_friction.sweep.toml");
-  ASSERT_EQ(s.cases.size(), 20u);
   const CaseSpec base = figure3_case();
   EXPECT_EQ(base.material.contact.friction, 0.5) << "mu = 0.5 comes from the figure-3 sweep";
   std::vector<double> mus;
-  for (const SweepCase& k : s.cases) {
-    const CaseSpec c = read_case_text(k.case_toml, k.name);
-    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u) << k.name;
-    EXPECT_EQ(c.critical_angle->gamma2_rad[0], 0.0) << "spheres only: " << k.name;
-    EXPECT_EQ(c.material.contact.rolling_friction, 0.0) << k.name;
-    EXPECT_EQ(c.critical_angle->failure_displacement, base.critical_angle->failure_displacement) << k.name;
+  for (const auto& [name, c] : sweep_cases("sphere_friction.sweep.toml", 20u)) {
+    ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u) << name;
+    EXPECT_EQ(c.critical_angle->gamma2_rad[0], 0.0) << "spheres only: " << name;
+    EXPECT_EQ(c.material.contact.rolling_friction, 0.0) << name;
+    EXPECT_EQ(c.critical_angle->failure_displacement, base.critical_angle->failure_displacement) << name;
     mus.push_back(c.material.contact.friction);
   }
   for (const double mu : {0.2, 0.3, 0.7, 1.0})
