@@ -13,8 +13,8 @@ namespace sheetflow {
 
 namespace {
 
-// Lower slab and the weight of the one above it for a grain centre at z (m).
-void bracketing_slabs(double z, double dz, std::size_t n, std::size_t& lower, double& upper_weight) {
+// Lower slab and the weight of the one above it for a grain centre at z (m); returns the CM slab.
+std::size_t bracketing_slabs(double z, double dz, std::size_t n, std::size_t& lower, double& upper_weight) {
   const std::size_t k = slab_of(z, dz, n);
   const double centre = (static_cast<double>(k) + 0.5) * dz;
   if (z >= centre) {
@@ -27,6 +27,7 @@ void bracketing_slabs(double z, double dz, std::size_t n, std::size_t& lower, do
     lower = 0;
     upper_weight = 0.0;
   }
+  return k;
 }
 
 }  // namespace
@@ -42,14 +43,13 @@ void FluidCoupling::first_pass_interpolated(World& w, std::size_t i0, std::size_
   for (std::size_t i = i0; i < i1; ++i) {
     std::size_t l = 0;
     double wu = 0.0;
-    bracketing_slabs(b.position[i].z, dz, n, l, wu);
+    const std::size_t k = bracketing_slabs(b.position[i].z, dz, n, l, wu);  // c* is that of the CM slab k
     const double wl = 1.0 - wu;
     slab_[i] = l;
     upper_weight_[i] = wu;
     const double u_g = wu > 0.0 ? wl * u[l] + wu * u[l + 1] : u[l];
     const bool above = b.position[i].z >= top;  // as with the CM rule: dilute, and nothing to the column
     const Vec3 slip = Vec3{u_g, 0.0, 0.0} - b.velocity[i];
-    const std::size_t k = slab_of(b.position[i].z, dz, n);  // c* of the CM slab
     const double beta = drag_of_[i].factor(norm(slip), above ? 1.0 : correction_[k]);
     const double alpha = rho * b.volume[i] * cm;
     beta_[i] = beta;
