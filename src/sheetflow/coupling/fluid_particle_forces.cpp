@@ -73,8 +73,8 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
     upper_weight_.resize(b.size());
     part_inertia_up_.assign(parts * n, 0.0);
     part_drag_up_.assign(parts * n, 0.0);
-    inertia_up_.assign(n - 1, 0.0);
-    drag_up_.assign(n - 1, 0.0);
+    inertia_up_.assign(n, 0.0);  // entry k: slabs k and k + 1; the last stays 0
+    drag_up_.assign(n, 0.0);
   }
   bad_body_.assign(parts, b.size());
 
@@ -157,21 +157,16 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
       sum_parts(source_, part_source_);
       sum_parts(inertia_, part_inertia_);
       sum_parts(drag_, part_drag_);
-      if (interpolate) {  // the parts' entry k is the pair (k, k + 1); entry n − 1 stays 0
-        for (std::size_t k = 0; k + 1 < n; ++k) {
-          inertia_up_[k] = drag_up_[k] = 0.0;
-          for (std::size_t p = 0; p < parts; ++p) {
-            inertia_up_[k] += part_inertia_up_[p * n + k];
-            drag_up_[k] += part_drag_up_[p * n + k];
-          }
-        }
+      if (interpolate) {
+        sum_parts(inertia_up_, part_inertia_up_);
+        sum_parts(drag_up_, part_drag_up_);
       }
       if (dt > 0.0) {
         std::copy(u.begin(), u.end(), previous_u_.begin());
         try {  // an exception must not leave the parallel region: kept and thrown after it
           if (interpolate)
             column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_,
-                            inertia_up_, drag_up_);
+                            std::span(inertia_up_).first(n - 1), std::span(drag_up_).first(n - 1));
           else
             column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
         } catch (...) {
