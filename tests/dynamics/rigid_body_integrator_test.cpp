@@ -409,7 +409,8 @@ TEST(RigidBodyIntegrator, OneStepOfAFreeSphereTurnsItAsLibmDoesOnBothSidesOfTheS
 }
 
 TEST(RigidBodyIntegrator, AFreeSphereTurnsAboutItsAngularVelocityByOmegaTimesT) {
-  // Isotropic inertia: the exact free rotation, no splitting; the angular momentum stays put in both frames.
+  // Isotropic inertia: the exact free rotation, no splitting; the angular momentum (carried in the world frame)
+  // stays put.
   const Quat q0 = normalized(Quat{0.7, -0.2, 0.5, 0.1});
   // A 1 m sphere in the 100 m box (a millimetre grain there would need a vast cell grid); the same angle
   // per step, |omega| dt / 2 = 2.8e-4 rad, as a DEM grain spinning at 560 rad/s with dt = 1 us.

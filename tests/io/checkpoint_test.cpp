@@ -145,5 +145,45 @@ TEST(Checkpoint, ACheckpointWhoseWaveStartsAtNaNIsRefusedAsAReaderError) {
   EXPECT_NE(m.find("checkpoint.bin: holds a non-finite forcing start time"), std::string::npos) << m;
 }
 
+
+// Format 2 held every body's angular momentum in its body frame; a sphere now carries its own in the world frame
+// (Bodies). A format-2 checkpoint's sphere spins on as it spun; a composite's (body frame in both) is untouched.
+TEST(Checkpoint, AFormat2CheckpointsSphereSpinsOnAsItSpun) {
+  const auto spinning = [] {
+    World w = testing::empty_world({0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, {0.0, 0.0, -9.81});
+    BodyInit init;
+    init.orientation = normalized(Quat{0.6, -0.3, 0.5, 0.2});
+    init.angular_velocity = {40.0, -25.0, 60.0};
+    init.position = {0.003, 0.005, 0.005};
+    add_body(w, CompositeShape::sphere(0.5e-3), 2650.0, init);
+    init.position = {0.007, 0.005, 0.005};
+    add_body(w, testing::beach_sand(0.5e-3), 2650.0, init);
+    LinearSpringDashpotParams p;
+    p.normal_stiffness = 8000.0;
+    return Simulation(std::move(w), ContactLaw{LinearSpringDashpot{p}}, EngineOptions{1.0e-6, 1.0e-4, {}});
+  };
+  const Simulation saved = spinning();
+  const Bodies& b = saved.world().bodies;
+  ASSERT_TRUE(b.isotropic(0));
+  ASSERT_FALSE(b.isotropic(1));
+  const Vec3 l_world = b.angular_momentum[0], l_body = rotate_inverse(b.orientation[0], l_world);
+  ASSERT_GT(norm(l_world - l_body), 1e-3 * norm(l_world)) << "the orientation is not trivial";
+  // As format 2 wrote it: the sphere's angular momentum in its body frame, the format field 2.
+  std::string v2 = with_payload_edit(checkpoint_bytes(saved, "protocol"), bytes_of(l_world), bytes_of(l_body));
+  const std::uint32_t format2 = 2;
+  std::memcpy(v2.data() + 8 + std::strlen("sheetflow-checkpoint"), &format2, 4);
+  Simulation restored = spinning();
+  restored.run_steps(3);  // another state, so that the restore has something to overwrite
+  restore_checkpoint_bytes(v2, "checkpoint.bin", restored);
+  const Bodies& r = restored.world().bodies;
+  EXPECT_LT(norm(r.angular_momentum[0] - l_world), 1e-15 * norm(l_world));
+  EXPECT_EQ(r.angular_velocity[0], b.angular_velocity[0]);
+  EXPECT_EQ(r.angular_momentum[1], b.angular_momentum[1]);
+  // The same bytes as format 3 would be read as they stand: the sphere's body-frame L taken for the world's.
+  std::memcpy(v2.data() + 8 + std::strlen("sheetflow-checkpoint"), "\3\0\0\0", 4);
+  restore_checkpoint_bytes(v2, "checkpoint.bin", restored);
+  EXPECT_EQ(restored.world().bodies.angular_momentum[0], l_body);
+}
+
 }  // namespace
 }  // namespace sheetflow

@@ -566,7 +566,7 @@ TEST(ErrorCatalogue, ADamagedStateFileIsRefusedNamingFileLineAndValue) {
   const std::string file = tmp.file("final_state.csv");
   const std::string columns =
       "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
-      "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s";
+      "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_kg_m2_per_s,Ly_kg_m2_per_s,Lz_kg_m2_per_s";
   // The first body's r1_m, "0.00050000000000000001," at 17 digits.
   const auto body_row = good.find(columns) + columns.size() + 1;
   const std::string first_row = good.substr(body_row, good.find(',', body_row) + 1 - body_row);
@@ -580,8 +580,8 @@ TEST(ErrorCatalogue, ADamagedStateFileIsRefusedNamingFileLineAndValue) {
       {replaced(good, "\n" + first_row, "\nabc,"), file + ":6: `abc` is not a number"},
       {replaced(good, "\n" + first_row, "\n" + r1 + "x,"), file + ":6: `" + r1 + "x` is not a number"},
       {replaced(good, "\n" + first_row, "\nnan,"), file + ":6: non-finite value `nan`"},
-      {replaced(good, "state v2", "state v9"),
-       file + ":5: not a sheetflow state file of this version (first line must be `# sheetflow state v2`)"},
+      {replaced(good, "state v3", "state v9"),
+       file + ":5: not a sheetflow state file of this version (first line must be `# sheetflow state v3`)"},
       {replaced(good, "qw,qx", "qx,qw"), file + ":5: unexpected columns; expected " + columns},
       {replaced(good, "# box_lo_m,", "# box_lo_m,1,"), file + ":2: box corner needs three numbers"},
       {replaced(good, "# time_s,", "# time_s,1,"), file + ":4: time needs one number"},

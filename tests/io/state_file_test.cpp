@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -51,7 +52,8 @@ void expect_same_record(const BodyRecord& a, const BodyRecord& b, std::size_t i)
   EXPECT_EQ(a.velocity_m_per_s, b.velocity_m_per_s);
   EXPECT_EQ(a.angular_velocity_rad_per_s, b.angular_velocity_rad_per_s);
   EXPECT_EQ(a.orientation, b.orientation);
-  EXPECT_EQ(a.angular_momentum_body, b.angular_momentum_body);
+  EXPECT_EQ(a.angular_momentum, b.angular_momentum);
+  EXPECT_EQ(a.angular_momentum_in_body_frame, b.angular_momentum_in_body_frame);
 }
 
 TEST(StateFile, WriteThenReadGivesEveryFieldBackExactly) {
@@ -129,8 +131,8 @@ TEST(StateFile, DamagedFilesAreRefusedNamingFileAndLine) {
   } cases[] = {
       {"truncated last row", truncated, file + ":14: "},
       {"wrong header", replace_first(good, "qw,qx", "qx,qw"), file + ":5: unexpected columns"},
-      {"wrong version line", replace_first(good, "state v2", "state v9"), file + ":5: not a sheetflow state file"},
-      {"no version line", replace_first(good, "# sheetflow state v2\n", ""), file + ":4: not a sheetflow state file"},
+      {"wrong version line", replace_first(good, "state v3", "state v9"), file + ":5: not a sheetflow state file"},
+      {"no version line", replace_first(good, "# sheetflow state v3\n", ""), file + ":4: not a sheetflow state file"},
       {"missing box", replace_first(good, "# box_hi_m,", "# box_top,"), file + ": incomplete state file"},
       {"box with two numbers", replace_first(good, "# box_lo_m,", "# box_lo_m,1,"), file + ":2: box corner"},
       {"word for a number", replace_first(good, "\n0.00018333333333333334,", "\nabc,"),
@@ -144,7 +146,7 @@ TEST(StateFile, DamagedFilesAreRefusedNamingFileAndLine) {
        file + ":5: the state file holds no bodies"},
       {"empty file", "", file + ": incomplete state file"},
       {"columns of another version",
-       replace_first(good, ",Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s", ""),
+       replace_first(good, ",Lx_kg_m2_per_s,Ly_kg_m2_per_s,Lz_kg_m2_per_s", ""),
        file + ":5: unexpected columns"},
   };
   for (const auto& c : cases) {
@@ -153,10 +155,29 @@ TEST(StateFile, DamagedFilesAreRefusedNamingFileAndLine) {
   }
 }
 
-TEST(StateFile, RecordsHoldTheBodyFrameAngularMomentum) {
+TEST(StateFile, RecordsHoldTheAngularMomentumAsTheIntegratorCarriesIt) {
   const World w = awkward_world();
   const auto r = body_records(w);
-  for (std::size_t i = 0; i < r.size(); ++i) EXPECT_EQ(r[i].angular_momentum_body, w.bodies.angular_momentum[i]) << i;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    EXPECT_EQ(r[i].angular_momentum, w.bodies.angular_momentum[i]) << i;
+    EXPECT_FALSE(r[i].angular_momentum_in_body_frame) << i;
+  }
+}
+
+TEST(StateFile, AVersion2FileIsReadWithItsAngularMomentaInTheBodyFrame) {
+  TempFolder tmp;
+  const World w = awkward_world();
+  write_state_file(tmp.file("v3.csv"), w);
+  std::string text = read_text(tmp.path() / "v3.csv");
+  text = replace_first(text, "# sheetflow state v3", "# sheetflow state v2");
+  text = replace_first(text, ",Lx_kg_m2_per_s,Ly_kg_m2_per_s,Lz_kg_m2_per_s",
+                       ",Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s");
+  std::ofstream(tmp.path() / "v2.csv") << text;
+  const StateFile s = read_state_file(tmp.file("v2.csv"));
+  ASSERT_EQ(s.bodies.size(), w.bodies.size());
+  for (const BodyRecord& r : s.bodies) EXPECT_TRUE(r.angular_momentum_in_body_frame);
+  // v3 the same file: not marked.
+  for (const BodyRecord& r : read_state_file(tmp.file("v3.csv")).bodies) EXPECT_FALSE(r.angular_momentum_in_body_frame);
 }
 
 TEST(StateFile, MissingFileIsRefusedNamingIt) {

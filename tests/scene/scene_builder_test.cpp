@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -455,6 +457,57 @@ TEST(SceneBuilder, RestoredStateHasTheSavedBodiesExactly) {
     EXPECT_EQ(wb.bodies.inv_inertia[i], wa.bodies.inv_inertia[i]);
   }
   for (std::size_t k = 0; k < wa.balls.size(); ++k) EXPECT_EQ(wb.balls.radius[k], wa.balls.radius[k]) << k;
+}
+
+// Format v2 held every body's angular momentum in its body frame; a sphere now carries its own in the world
+// frame (Bodies). A v2 file's spinning spheres must spin as saved.
+TEST(SceneBuilder, SpheresOfAVersion2StateFileSpinAsTheySpunWhenSaved) {
+  const testing::TempFolder tmp;
+  CaseSpec a = box_case(0.008, 0.008, 0.03);
+  a.grains.push_back(group(8, ShapeKind::sphere, 0.001, Placement::lattice, 0.0, 0.03));
+  World wa = build_world(a);
+  for (std::size_t i = 0; i < wa.bodies.size(); ++i) {
+    const double t = 0.3 + static_cast<double>(i);
+    wa.bodies.orientation[i] = normalized(Quat{std::cos(t), std::sin(t), 0.5 * std::cos(2.0 * t), -0.7});
+    wa.bodies.angular_momentum[i] = {2e-12 * t, -3e-12, 7e-13 * t};  // world frame
+  }
+  update_derived_state(wa);
+  write_state_file(tmp.file("v3.csv"), wa);
+  // The same state as v2 wrote it: L in the body frame, R(q)^T L_world.
+  std::ifstream in(tmp.file("v3.csv"));
+  std::string line, v2;
+  std::size_t body = 0;
+  bool rows = false;
+  while (std::getline(in, line)) {
+    if (line == "# sheetflow state v3") line = "# sheetflow state v2";
+    else if (line.rfind("r1_m,", 0) == 0) {
+      line.replace(line.find("Lx_kg"), std::string::npos, "Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s");
+      rows = true;
+    } else if (rows) {
+      std::size_t cut = line.size();
+      for (int k = 0; k < 3; ++k) cut = line.rfind(',', cut - 1);
+      const Vec3 l = rotate_inverse(wa.bodies.orientation[body], wa.bodies.angular_momentum[body]);
+      char buf[128];
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g", l.x, l.y, l.z);
+      line = line.substr(0, cut) + buf;
+      ++body;
+    }
+    v2 += line + "\n";
+  }
+  ASSERT_EQ(body, wa.bodies.size());
+  std::ofstream(tmp.file("v2.csv")) << v2;
+  CaseSpec b = box_case(0.008, 0.008, 0.03);
+  b.initial_state_file = tmp.file("v2.csv");
+  const World wb = build_world(b);
+  ASSERT_EQ(wb.bodies.size(), wa.bodies.size());
+  for (std::size_t i = 0; i < wa.bodies.size(); ++i) {
+    SCOPED_TRACE("body " + std::to_string(i));
+    ASSERT_TRUE(wb.bodies.isotropic(i));
+    EXPECT_LT(norm(wb.bodies.angular_momentum[i] - wa.bodies.angular_momentum[i]), 1e-15 * norm(wa.bodies.angular_momentum[i]));
+    EXPECT_LT(norm(wb.bodies.angular_velocity[i] - wa.bodies.angular_velocity[i]), 1e-15 * norm(wa.bodies.angular_velocity[i]));
+    EXPECT_GT(norm(wb.bodies.angular_momentum[i] - rotate_inverse(wa.bodies.orientation[i], wa.bodies.angular_momentum[i])), 1e-13)
+      << "the orientation is not trivial";
+  }
 }
 
 TEST(SceneBuilder, InitialStateFromAnotherBoxSizeIsRefusedNamingInitialStateFile) {

@@ -10,9 +10,18 @@ namespace sheetflow {
 
 namespace {
 
-inline void kick_body(Bodies& b, std::size_t i, double h) {
+inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_velocity) {
   b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
+  const Vec3& inv_i = b.inv_inertia[i];
+  if (has_isotropic_inertia(inv_i)) {
+    // World-frame angular momentum (Bodies): no rotation. Omega is refreshed by every kick, since the drift
+    // of an isotropic body leaves it unchanged and does not recompute it.
+    b.angular_momentum[i] += b.torque[i] * h;
+    b.angular_velocity[i] = inv_i.x * b.angular_momentum[i];
+    return;
+  }
   b.angular_momentum[i] += rotate_inverse(b.orientation[i], b.torque[i]) * h;
+  if (refresh_angular_velocity) b.angular_velocity[i] = rotate(b.orientation[i], hadamard(inv_i, b.angular_momentum[i]));
 }
 
 }  // namespace
@@ -23,8 +32,7 @@ void kick(Bodies& b, double h, int threads, bool refresh_angular_velocity, const
     const std::size_t end = part_end(split, me, n);
     for (std::size_t k = part_begin(split, me, n); k < end; ++k) {
       if (b.inv_mass[k] == 0.0) continue;
-      kick_body(b, k, h);
-      if (refresh_angular_velocity) b.angular_velocity[k] = b.angular_velocity_of(k);
+      kick_body(b, k, h, refresh_angular_velocity);
     }
   });
 }
@@ -108,11 +116,11 @@ inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Ve
   free_rotor_turn<2>(qb, lb, ib, half);
 }
 
-// Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L in the body
-// frame as well, so L_body is unchanged; no splitting is needed. The turn by x = a |L| (a = dt / 2I) needs
-// cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of small_angle_cos_sin):
-// no square root below |x| = 0.05.
-inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
+// Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L, and L is
+// unchanged in either frame; no splitting is needed. The turn by x = a |L| (a = dt / 2I) needs cos x and
+// sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of small_angle_cos_sin): no square root
+// below |x| = 0.05. This is the quaternion of that turn, about L in whichever frame L is given.
+inline Quat isotropic_turn(const Vec3& L, double inv_i, double dt) {
   const double a = 0.5 * inv_i * dt;
   const double x2 = a * a * norm2(L);
   double c, f;
@@ -127,7 +135,12 @@ inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double
     small_angle_cos_sin(a * l, c, s);
     f = s / l;
   }
-  q = q * Quat{c, L.x * f, L.y * f, L.z * f};
+  return {c, L.x * f, L.y * f, L.z * f};
+}
+
+// L in the body frame (the turn about L_body of a symmetric top): q(t) = q0 (turn about L_body by |L| t / I).
+inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
+  q = q * isotropic_turn(L, inv_i, dt);
 }
 
 // Symmetric top (I1 = I2, e.g. every composite grain): the free rotor has a closed-form flow (Goldstein,
@@ -162,7 +175,7 @@ void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double 
 
 namespace {
 
-// A batch of symmetric tops (spheres included: I3 = I1 makes the turn about the axis the identity, exactly) as
+// A batch of symmetric tops (not spheres, which carry L in the world frame and turn on their own) as
 // rows of plain arrays, so that their closed-form turns run several bodies per instruction (SIMD): the same
 // arithmetic as symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
 // Rows are filled up to a multiple of kLanes (the last body repeated), so that every body goes through the
@@ -181,15 +194,42 @@ struct TopRows {
   double small[kCapacity];
 };
 
-void turn_tops(TopRows& r, double dt) {
-  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
-  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+// Fills the rows up to a multiple of kLanes with copies of the last body (never stored); returns the row count.
+std::size_t pad_rows(TopRows& r) {
   const std::size_t rows = (r.size + TopRows::kLanes - 1) / TopRows::kLanes * TopRows::kLanes;
-  for (std::size_t k = r.size; k < rows; ++k) {  // padding: copies of the last body, never stored
+  for (std::size_t k = r.size; k < rows; ++k) {
     r.qw[k] = r.qw[r.size - 1], r.qx[k] = r.qx[r.size - 1], r.qy[k] = r.qy[r.size - 1], r.qz[k] = r.qz[r.size - 1];
     r.lx[k] = r.lx[r.size - 1], r.ly[k] = r.ly[r.size - 1], r.lz[k] = r.lz[r.size - 1];
     r.ia[k] = r.ia[r.size - 1], r.ic[k] = r.ic[r.size - 1];
   }
+  return rows;
+}
+
+// Spheres in the rows (L in the world frame, ia = 1/I): the turn of isotropic_turn from the left, with the series
+// always evaluated. L and omega do not change; q and the axis are the results.
+void turn_spheres(TopRows& r, double dt) {
+  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
+  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+  const std::size_t rows = pad_rows(r);
+  for (std::size_t k = 0; k < rows; ++k) {
+    const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k];
+    const double a = 0.5 * r.ia[k] * dt;
+    const double x2 = a * a * (lx * lx + ly * ly + lz * lz);
+    const double f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
+    const double c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
+    r.small[k] = x2 < 0.0025 ? 1.0 : 0.0;
+    Quat q = Quat{c, lx * f, ly * f, lz * f} * Quat{r.qw[k], r.qx[k], r.qy[k], r.qz[k]};
+    renormalise(q);
+    r.qw[k] = q.w, r.qx[k] = q.x, r.qy[k] = q.y, r.qz[k] = q.z;
+    r.ax[k] = 2.0 * (q.x * q.z + q.w * q.y), r.ay[k] = 2.0 * (q.y * q.z - q.w * q.x);
+    r.az[k] = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
+  }
+}
+
+void turn_tops(TopRows& r, double dt) {
+  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
+  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
+  const std::size_t rows = pad_rows(r);
   for (std::size_t k = 0; k < rows; ++k) {
     const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k], ia = r.ia[k], ic = r.ic[k];
     // Turn about L_body by |L| dt / I1: half-angle x, x^2 = a^2 |L|^2 (isotropic_free_rotation).
@@ -242,8 +282,7 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
       if (tops.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
         Quat q = b.orientation[i];
         Vec3 l = b.angular_momentum[i];
-        if (b.inv_inertia[i].y == b.inv_inertia[i].z) isotropic_free_rotation(q, l, b.inv_inertia[i].x, dt);
-        else symmetric_top_free_rotation(q, l, b.inv_inertia[i], dt);
+        symmetric_top_free_rotation(q, l, b.inv_inertia[i], dt);
         finish(i, q, l);
         continue;
       }
@@ -257,10 +296,40 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
     tops.size = 0;
   };
+  TopRows spheres;  // bodies of isotropic inertia: L (world frame, Bodies) and omega are unchanged by the turn
+  const auto flush_spheres = [&] {
+    if (spheres.size == 0) return;
+    turn_spheres(spheres, dt);
+    for (std::size_t k = 0; k < spheres.size; ++k) {
+      const std::uint32_t i = spheres.body[k];
+      Quat q{spheres.qw[k], spheres.qx[k], spheres.qy[k], spheres.qz[k]};
+      Vec3 axis{spheres.ax[k], spheres.ay[k], spheres.az[k]};
+      if (spheres.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
+        q = isotropic_turn(b.angular_momentum[i], b.inv_inertia[i].x, dt) * b.orientation[i];
+        renormalise(q);
+        axis = {2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
+      }
+      b.orientation[i] = q;
+      b.axis[i] = axis;
+      place_balls(w, i, b.position[i], q, axis);
+    }
+    spheres.size = 0;
+  };
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
+    if (has_isotropic_inertia(inv_i)) {
+      const std::size_t k = spheres.size++;
+      const Quat& q = b.orientation[i];
+      const Vec3& l = b.angular_momentum[i];
+      spheres.body[k] = static_cast<std::uint32_t>(i);
+      spheres.qw[k] = q.w, spheres.qx[k] = q.x, spheres.qy[k] = q.y, spheres.qz[k] = q.z;
+      spheres.lx[k] = l.x, spheres.ly[k] = l.y, spheres.lz[k] = l.z;
+      spheres.ia[k] = inv_i.x, spheres.ic[k] = inv_i.z;
+      if (spheres.size == TopRows::kCapacity) flush_spheres();
+      continue;
+    }
     if (inv_i.x == inv_i.y) {
       const std::size_t k = tops.size++;
       const Quat& q = b.orientation[i];
@@ -284,6 +353,7 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
   }
   flush_tops();
+  flush_spheres();
   if (waiting != none) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
     finish(waiting, waiting_q, waiting_l);

@@ -6,7 +6,9 @@
 
 namespace sheetflow {
 
-// Half kick: v += F/M h and body-frame angular momentum += R^T T h, for every mobile body.
+// Half kick: v += F/M h and angular momentum += R^T T h (body frame), or += T h for a body of isotropic inertia,
+// which carries it in the world frame (Bodies), for every mobile body. Such a body's world angular velocity is
+// refreshed by every kick (its drift leaves it unchanged).
 // threads > 1 splits the bodies between OpenMP threads (by `split` if given, else evenly); every body is
 // independent, so the result is the same. refresh_angular_velocity: also set the world angular velocity from
 // the new angular momentum.

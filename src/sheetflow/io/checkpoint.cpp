@@ -18,7 +18,10 @@ namespace {
 // The file: magic, format, program version, payload length and CRC-32 (zlib), then the payload. A run is
 // continued only by the version that wrote it: bit-for-bit continuation needs the same arithmetic.
 constexpr char kMagic[] = "sheetflow-checkpoint";
-constexpr std::uint32_t kFormat = 2;
+// Format 3: a sphere's angular momentum in the world frame (Bodies). Format 2 held every body's in its body
+// frame and is still read, a sphere's turned into the world frame (the same motion; round-off differs).
+constexpr std::uint32_t kFormat = 3;
+constexpr std::uint32_t kFormatBodyFrameSpins = 2;
 
 std::uint32_t crc_of(const std::string& bytes) {
   return static_cast<std::uint32_t>(
@@ -65,6 +68,13 @@ struct CheckpointAccess {
     sim.list_.forget_cuts();
     sim.plan_body_split();
     if (sim.fluid_) sim.fluid_->derive_drag_constants();
+  }
+  // A format-2 state: its isotropic bodies' angular momenta from the body frame into the world frame.
+  template <class S>
+  static void spins_to_world_frame(S& sim) {
+    auto& b = sim.world_.bodies;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      if (!b.frozen(i) && b.isotropic(i)) b.angular_momentum[i] = rotate(b.orientation[i], b.angular_momentum[i]);
   }
   // What is computed from the restored state once it has passed `refusal` (it follows the state's indices).
   template <class S>
@@ -163,12 +173,12 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
   }
   if (magic == "sheetflow-checkpoint-1")
     throw std::runtime_error(path + ": a checkpoint of an earlier sheetflow (format 1); this is sheetflow " +
-                             SHEETFLOW_VERSION + " (format 2). Continue it with the program that wrote it, or "
+                             SHEETFLOW_VERSION + " (format " + std::to_string(kFormat) + "). Continue it with the program that wrote it, or "
                              "start the run again with --overwrite");
   if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint (damaged or another file)");
   const auto format = head.get<std::uint32_t>();
   head.get(version);
-  if (format != kFormat || version != SHEETFLOW_VERSION)
+  if ((format != kFormat && format != kFormatBodyFrameSpins) || version != SHEETFLOW_VERSION)
     throw std::runtime_error(path + ": written by sheetflow " + version + " (checkpoint format " +
                              std::to_string(format) + "); this is sheetflow " + SHEETFLOW_VERSION + " (format " +
                              std::to_string(kFormat) + "). Continue it with the program that wrote it, or start "
@@ -187,6 +197,7 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
   if (const auto why = CheckpointAccess::refusal(sim, case_box))
     throw std::runtime_error(path + ": " + *why + "; remove it or run with --overwrite");
   CheckpointAccess::derive_checked(sim);
+  if (format == kFormatBodyFrameSpins) CheckpointAccess::spins_to_world_frame(sim);
   // The pair list comes back as saved (same program, same skin): rebuilds then fall on the same steps.
   const double forcing_start = in.get<double>();
   // FreeStream refuses a NaN start with std::invalid_argument; a reader refuses with std::runtime_error

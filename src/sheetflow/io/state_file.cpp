@@ -14,8 +14,13 @@ namespace sheetflow {
 
 namespace {
 
-constexpr const char* kVersionLine = "# sheetflow state v2";
+// v3: the angular momentum as the integrator carries it (world frame for spheres); v2: in every body's frame.
+constexpr const char* kVersionLine = "# sheetflow state v3";
+constexpr const char* kVersion2Line = "# sheetflow state v2";
 constexpr const char* kColumns =
+    "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
+    "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_kg_m2_per_s,Ly_kg_m2_per_s,Lz_kg_m2_per_s";
+constexpr const char* kVersion2Columns =
     "r1_m,r2_m,gamma2_rad,density_kg_per_m3,frozen,x_m,y_m,z_m,qw,qx,qy,qz,vx_m_per_s,vy_m_per_s,vz_m_per_s,"
     "wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,Lx_body_kg_m2_per_s,Ly_body_kg_m2_per_s,Lz_body_kg_m2_per_s";
 constexpr std::size_t kColumnCount = 21;
@@ -51,7 +56,7 @@ void write_state_file(const std::string& path, const World& w) {
     for (const Vec3& v : {r.position_m}) o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << ',' << num(r.orientation.w) << ',' << num(r.orientation.x) << ',' << num(r.orientation.y) << ','
       << num(r.orientation.z);
-    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.angular_momentum_body})
+    for (const Vec3& v : {r.velocity_m_per_s, r.angular_velocity_rad_per_s, r.angular_momentum})
       o << ',' << num(v.x) << ',' << num(v.y) << ',' << num(v.z);
     o << '\n';
   }
@@ -64,7 +69,7 @@ StateFile read_state_file(const std::string& path) {
   StateFile s;
   std::string line;
   std::size_t line_no = 0;
-  bool version_ok = false, header = false, have_lo = false, have_hi = false;
+  bool version_ok = false, version2 = false, header = false, have_lo = false, have_hi = false;
   auto fail = [&](const std::string& what) {
     throw std::runtime_error(path + (line_no > 0 ? ":" + std::to_string(line_no) : std::string()) + ": " + what);
   };
@@ -84,8 +89,9 @@ StateFile read_state_file(const std::string& path) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (line == kVersionLine) {
+    if (line == kVersionLine || line == kVersion2Line) {
       version_ok = true;
+      version2 = line == kVersion2Line;
       continue;
     }
     if (line.rfind("# box_lo_m,", 0) == 0 || line.rfind("# box_hi_m,", 0) == 0 || line.rfind("# time_s,", 0) == 0) {
@@ -104,7 +110,8 @@ StateFile read_state_file(const std::string& path) {
     if (line[0] == '#') continue;
     if (!version_ok) fail("not a sheetflow state file of this version (first line must be `" + std::string(kVersionLine) + "`)");
     if (!header) {
-      if (line != kColumns) fail("unexpected columns; expected " + std::string(kColumns));
+      const char* columns = version2 ? kVersion2Columns : kColumns;
+      if (line != columns) fail("unexpected columns; expected " + std::string(columns));
       header = true;
       continue;
     }
@@ -121,7 +128,8 @@ StateFile read_state_file(const std::string& path) {
     r.orientation = {v[8], v[9], v[10], v[11]};
     r.velocity_m_per_s = {v[12], v[13], v[14]};
     r.angular_velocity_rad_per_s = {v[15], v[16], v[17]};
-    r.angular_momentum_body = {v[18], v[19], v[20]};
+    r.angular_momentum = {v[18], v[19], v[20]};
+    r.angular_momentum_in_body_frame = version2;
     s.bodies.push_back(r);
   }
   if (!version_ok || !header || !have_lo || !have_hi) {

@@ -14,9 +14,12 @@ struct BodyRecord {
   bool frozen = false;
   Vec3 position_m{}, velocity_m_per_s{}, angular_velocity_rad_per_s{};
   Quat orientation{};
-  // Body-frame angular momentum (kg m^2/s), the integrated variable from which the angular velocity is
-  // derived; storing it makes a restored state exact.
-  Vec3 angular_momentum_body{};
+  // Angular momentum (kg m^2/s) as the integrator carries it (Bodies: the body frame, the world frame for a
+  // body of isotropic inertia), from which the angular velocity is derived; storing it makes a restored
+  // state exact.
+  Vec3 angular_momentum{};
+  // Read from a format-v2 file, which held every body's angular momentum in its body frame.
+  bool angular_momentum_in_body_frame = false;
 };
 
 struct StateFile {
@@ -26,7 +29,7 @@ struct StateFile {
 };
 
 std::vector<BodyRecord> body_records(const World& world);
-// Text CSV (format v2) with 17 significant digits (exact round trip); written atomically.
+// Text CSV (format v3; v2 is still read) with 17 significant digits (exact round trip); written atomically.
 void write_state_file(const std::string& path, const World& world);
 // Throws std::runtime_error naming the file and line of
 // anything malformed.

@@ -49,13 +49,25 @@ struct Wall {
   Vec3 normal{0.0, 0.0, 1.0};
 };
 
+// A body of isotropic inertia (a sphere; I1 = I2 = I3 exactly) has every frame principal: it carries its
+// angular momentum in the world frame, which spares its kicks and drifts every rotation of a vector
+// (docs/MODEL.md). Any other body carries it in its body (principal) frame.
+inline bool has_isotropic_inertia(const Vec3& inv_inertia) {
+  return inv_inertia.x == inv_inertia.y && inv_inertia.y == inv_inertia.z;
+}
+
+// omega = R(q) I^-1 L_body, or I^-1 L_world for an isotropic body (rad/s).
+inline Vec3 angular_velocity_from(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
+  return has_isotropic_inertia(inv_inertia) ? inv_inertia.x * L : rotate(q, hadamard(inv_inertia, L));
+}
+
 // Rigid bodies. Position is the centre of mass; orientation maps body (principal) frame to world.
 // Frozen bodies (inv_mass = 0) never move and act as walls of infinite mass (fixed balls).
 struct Bodies {
   std::vector<Vec3> position;          // m
   std::vector<Vec3> velocity;          // m/s
   std::vector<Quat> orientation;       // body -> world
-  std::vector<Vec3> angular_momentum;  // body frame, kg m^2/s
+  std::vector<Vec3> angular_momentum;  // kg m^2/s; body frame, world frame if isotropic (below)
   std::vector<double> mass;            // kg
   std::vector<double> inv_mass;        // 1/kg (0 for frozen bodies)
   std::vector<Vec3> inv_inertia;       // principal, body frame, 1/(kg m^2)
@@ -69,9 +81,17 @@ struct Bodies {
 
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t i) const { return inv_mass[i] == 0.0; }
-  // omega = R(q) I^-1 L_body, the world angular velocity the angular momentum implies (rad/s).
+  bool isotropic(std::size_t i) const { return has_isotropic_inertia(inv_inertia[i]); }
+  // The world angular velocity the angular momentum implies (rad/s).
   Vec3 angular_velocity_of(std::size_t i) const {
-    return rotate(orientation[i], hadamard(inv_inertia[i], angular_momentum[i]));
+    return angular_velocity_from(orientation[i], inv_inertia[i], angular_momentum[i]);
+  }
+  // The angular momentum in the body frame and in the world frame, whichever is carried (kg m^2/s).
+  Vec3 body_frame_angular_momentum(std::size_t i) const {
+    return isotropic(i) ? rotate_inverse(orientation[i], angular_momentum[i]) : angular_momentum[i];
+  }
+  Vec3 world_frame_angular_momentum(std::size_t i) const {
+    return isotropic(i) ? angular_momentum[i] : rotate(orientation[i], angular_momentum[i]);
   }
 };
 
