@@ -43,12 +43,9 @@ Simulation make_sim(World w, double dt) {
 
 Vec3 body_omega(const Simulation& s) {
   const auto& b = s.world().bodies;
-  return hadamard(b.inv_inertia[0], b.angular_momentum[0]);
+  return hadamard(b.inv_inertia[0], b.body_frame_angular_momentum(0));
 }
-Vec3 world_angular_momentum(const Simulation& s) {
-  const auto& b = s.world().bodies;
-  return rotate(b.orientation[0], b.angular_momentum[0]);
-}
+Vec3 world_angular_momentum(const Simulation& s) { return s.world().bodies.world_frame_angular_momentum(0); }
 double rotational_energy(const Simulation& s) {
   return s.energies().rotational;
 }
@@ -78,7 +75,7 @@ TopRun run_symmetric_top(double dt, int steps, bool splitting = false) {
   const double amplitude = std::hypot(omega_body0.x, omega_body0.y);
   const Vec3 inv_i = s.world().bodies.inv_inertia[0];
   Quat q = s.world().bodies.orientation[0];
-  Vec3 l = s.world().bodies.angular_momentum[0];
+  Vec3 l = s.world().bodies.body_frame_angular_momentum(0);
   const auto energy = [&] { return 0.5 * dot(l, hadamard(inv_i, l)); };
   const double e0 = energy();
   const Vec3 l0 = rotate(q, l);
@@ -90,7 +87,7 @@ TopRun run_symmetric_top(double dt, int steps, bool splitting = false) {
     } else {
       s.step();
       q = s.world().bodies.orientation[0];
-      l = s.world().bodies.angular_momentum[0];
+      l = s.world().bodies.body_frame_angular_momentum(0);
     }
     const double t = k * dt;
     const Vec3 w = hadamard(inv_i, l);

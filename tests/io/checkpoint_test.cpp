@@ -146,9 +146,9 @@ TEST(Checkpoint, ACheckpointWhoseWaveStartsAtNaNIsRefusedAsAReaderError) {
 }
 
 
-// Format 2 held every body's angular momentum in its body frame; a sphere now carries its own in the world frame
-// (Bodies). A format-2 checkpoint's sphere spins on as it spun; a composite's (body frame in both) is untouched.
-TEST(Checkpoint, AFormat2CheckpointsSphereSpinsOnAsItSpun) {
+// Format 2 held every body's angular momentum in its body frame; a grain (I1 = I2: a sphere, a composite) now
+// carries its own in the world frame (Bodies). A format-2 checkpoint's grains spin on as they spun.
+TEST(Checkpoint, AFormat2CheckpointsGrainsSpinOnAsTheySpun) {
   const auto spinning = [] {
     World w = testing::empty_world({0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, {0.0, 0.0, -9.81});
     BodyInit init;
@@ -164,25 +164,28 @@ TEST(Checkpoint, AFormat2CheckpointsSphereSpinsOnAsItSpun) {
   };
   const Simulation saved = spinning();
   const Bodies& b = saved.world().bodies;
-  ASSERT_TRUE(b.isotropic(0));
-  ASSERT_FALSE(b.isotropic(1));
-  const Vec3 l_world = b.angular_momentum[0], l_body = rotate_inverse(b.orientation[0], l_world);
-  ASSERT_GT(norm(l_world - l_body), 1e-3 * norm(l_world)) << "the orientation is not trivial";
-  // As format 2 wrote it: the sphere's angular momentum in its body frame, the format field 2.
-  std::string v2 = with_payload_edit(checkpoint_bytes(saved, "protocol"), bytes_of(l_world), bytes_of(l_body));
+  // As format 2 wrote it: each grain's angular momentum in its body frame, the format field 2.
+  std::string v2 = checkpoint_bytes(saved, "protocol");
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(b.axisymmetric(i));
+    const Vec3 l_body = b.body_frame_angular_momentum(i);
+    ASSERT_GT(norm(b.angular_momentum[i] - l_body), 1e-3 * norm(l_body)) << "the orientation is not trivial";
+    v2 = with_payload_edit(v2, bytes_of(b.angular_momentum[i]), bytes_of(l_body));
+  }
   const std::uint32_t format2 = 2;
   std::memcpy(v2.data() + 8 + std::strlen("sheetflow-checkpoint"), &format2, 4);
   Simulation restored = spinning();
   restored.run_steps(3);  // another state, so that the restore has something to overwrite
   restore_checkpoint_bytes(v2, "checkpoint.bin", restored);
-  const Bodies& r = restored.world().bodies;
-  EXPECT_LT(norm(r.angular_momentum[0] - l_world), 1e-15 * norm(l_world));
-  EXPECT_EQ(r.angular_velocity[0], b.angular_velocity[0]);
-  EXPECT_EQ(r.angular_momentum[1], b.angular_momentum[1]);
-  // The same bytes as format 3 would be read as they stand: the sphere's body-frame L taken for the world's.
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Bodies& r = restored.world().bodies;
+    EXPECT_LT(norm(r.angular_momentum[i] - b.angular_momentum[i]), 1e-15 * norm(b.angular_momentum[i])) << i;
+    EXPECT_EQ(r.angular_velocity[i], b.angular_velocity[i]) << i;
+  }
+  // The same bytes as format 3 are read as they stand: the body-frame L taken for the world's.
   std::memcpy(v2.data() + 8 + std::strlen("sheetflow-checkpoint"), "\3\0\0\0", 4);
   restore_checkpoint_bytes(v2, "checkpoint.bin", restored);
-  EXPECT_EQ(restored.world().bodies.angular_momentum[0], l_body);
+  EXPECT_EQ(restored.world().bodies.angular_momentum[0], b.body_frame_angular_momentum(0));
 }
 
 }  // namespace

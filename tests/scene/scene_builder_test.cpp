@@ -459,8 +459,8 @@ TEST(SceneBuilder, RestoredStateHasTheSavedBodiesExactly) {
   for (std::size_t k = 0; k < wa.balls.size(); ++k) EXPECT_EQ(wb.balls.radius[k], wa.balls.radius[k]) << k;
 }
 
-// Format v2 held every body's angular momentum in its body frame; a sphere now carries its own in the world
-// frame (Bodies). A v2 file's spinning spheres must spin as saved.
+// Format v2 held every body's angular momentum in its body frame; a grain (I1 = I2) now carries its own in the
+// world frame (Bodies). A v2 file's spinning spheres must spin as saved.
 TEST(SceneBuilder, SpheresOfAVersion2StateFileSpinAsTheySpunWhenSaved) {
   const testing::TempFolder tmp;
   CaseSpec a = box_case(0.008, 0.008, 0.03);
@@ -502,7 +502,7 @@ TEST(SceneBuilder, SpheresOfAVersion2StateFileSpinAsTheySpunWhenSaved) {
   ASSERT_EQ(wb.bodies.size(), wa.bodies.size());
   for (std::size_t i = 0; i < wa.bodies.size(); ++i) {
     SCOPED_TRACE("body " + std::to_string(i));
-    ASSERT_TRUE(wb.bodies.isotropic(i));
+    ASSERT_TRUE(wb.bodies.axisymmetric(i));
     EXPECT_LT(norm(wb.bodies.angular_momentum[i] - wa.bodies.angular_momentum[i]), 1e-15 * norm(wa.bodies.angular_momentum[i]));
     EXPECT_LT(norm(wb.bodies.angular_velocity[i] - wa.bodies.angular_velocity[i]), 1e-15 * norm(wa.bodies.angular_velocity[i]));
     EXPECT_GT(norm(wb.bodies.angular_momentum[i] - rotate_inverse(wa.bodies.orientation[i], wa.bodies.angular_momentum[i])), 1e-13)

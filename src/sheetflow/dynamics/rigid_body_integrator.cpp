@@ -13,15 +13,11 @@ namespace {
 inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_velocity) {
   b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
   const Vec3& inv_i = b.inv_inertia[i];
-  if (has_isotropic_inertia(inv_i)) {
-    // World-frame angular momentum (Bodies): no rotation. Omega is refreshed by every kick, since the drift
-    // of an isotropic body leaves it unchanged and does not recompute it.
-    b.angular_momentum[i] += b.torque[i] * h;
-    b.angular_velocity[i] = inv_i.x * b.angular_momentum[i];
-    return;
-  }
-  b.angular_momentum[i] += rotate_inverse(b.orientation[i], b.torque[i]) * h;
-  if (refresh_angular_velocity) b.angular_velocity[i] = rotate(b.orientation[i], hadamard(inv_i, b.angular_momentum[i]));
+  const Quat& q = b.orientation[i];
+  // I1 = I2: the world-frame angular momentum (Bodies) takes the world torque as it stands.
+  if (has_axisymmetric_inertia(inv_i)) b.angular_momentum[i] += b.torque[i] * h;
+  else b.angular_momentum[i] += rotate_inverse(q, b.torque[i]) * h;
+  if (refresh_angular_velocity) b.angular_velocity[i] = angular_velocity_from(q, inv_i, b.angular_momentum[i]);
 }
 
 }  // namespace
@@ -116,10 +112,10 @@ inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Ve
   free_rotor_turn<2>(qb, lb, ib, half);
 }
 
-// Isotropic inertia (spheres): the free rotor turns exactly about omega, which is parallel to L, and L is
-// unchanged in either frame; no splitting is needed. The turn by x = a |L| (a = dt / 2I) needs cos x and
-// sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of small_angle_cos_sin): no square root
-// below |x| = 0.05. This is the quaternion of that turn, about L in whichever frame L is given.
+// Isotropic inertia (a sphere; the first turn of a symmetric top): the free rotor turns exactly about omega,
+// which is parallel to L, and L is unchanged in either frame; no splitting is needed. The turn by x = a |L|
+// (a = dt / 2I) needs cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of
+// small_angle_cos_sin): no square root below |x| = 0.05. This is the quaternion of that turn, about L in whichever frame L is given.
 inline Quat isotropic_turn(const Vec3& L, double inv_i, double dt) {
   const double a = 0.5 * inv_i * dt;
   const double x2 = a * a * norm2(L);
@@ -138,26 +134,17 @@ inline Quat isotropic_turn(const Vec3& L, double inv_i, double dt) {
   return {c, L.x * f, L.y * f, L.z * f};
 }
 
-// L in the body frame (the turn about L_body of a symmetric top): q(t) = q0 (turn about L_body by |L| t / I).
-inline void isotropic_free_rotation(Quat& q, const Vec3& L, double inv_i, double dt) {
-  q = q * isotropic_turn(L, inv_i, dt);
-}
-
-// Symmetric top (I1 = I2, e.g. every composite grain): the free rotor has a closed-form flow (Goldstein,
-// Classical Mechanics, §5.6). The body-frame angular velocity is L_body / I1 + Omega e3 with
-// Omega = L3 (1/I3 - 1/I1), and both parts are constant turns: R(t) = R_L(t) R0 R3(t), R_L a turn about the fixed
-// world L by |L| t / I1 and R3 a turn about the body axis e3 by Omega t. Written in the body frame,
-// q(t) = q0 (turn about L_body0 by |L| t / I1) (turn about e3 by Omega t), and L_body turns about e3 by -Omega t.
-// Exact (no splitting error), so symplectic and time-reversible; two turns instead of the splitting's five.
-inline void symmetric_top_free_rotation(Quat& q, Vec3& L, const Vec3& inv_i, double dt) {
+// Symmetric top (I1 = I2: every composite grain; a sphere is the case I3 = I1): the free rotor has a
+// closed-form flow (Goldstein, Classical Mechanics, §5.6). The body-frame angular velocity is L_body / I1 + Omega e3
+// with Omega = L3 (1/I3 - 1/I1), and both parts are constant turns: R(t) = R_L(t) R0 R3(t), R_L a turn about the
+// fixed world L by |L| t / I1 and R3 a turn about the body axis e3 by Omega t. In the world frame, where such a
+// body carries L (Bodies), q(t) = (turn about L by |L| t / I1) q0 (turn about e3 by Omega t) with
+// L3 = L . R(q0) e3, and L does not change. Exact (no splitting error), so symplectic and time-reversible; two
+// turns instead of the splitting's five, and for a sphere (Omega = 0) the second is the identity exactly.
+inline void symmetric_top_free_rotation(Quat& q, const Vec3& L, const Vec3& inv_i, double dt) {
   double ch, sh;  // half the turn about e3; independent of the turn about L, so both series run side by side
-  small_angle_cos_sin(L.z * (0.5 * (inv_i.z - inv_i.x) * dt), ch, sh);
-  isotropic_free_rotation(q, L, inv_i.x, dt);
-  q = times_axis_turn<2>(q, ch, sh);
-  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
-  const double lx = L.x, ly = L.y;
-  L.x = c * lx + s * ly;
-  L.y = -s * lx + c * ly;
+  small_angle_cos_sin(dot(L, body_z_axis(q)) * (0.5 * (inv_i.z - inv_i.x) * dt), ch, sh);
+  q = times_axis_turn<2>(isotropic_turn(L, inv_i.x, dt) * q, ch, sh);
 }
 
 // Round-off drift of |q| is removed; each turn itself keeps |q| = 1 exactly. |q|^2 - 1 is of the order of
@@ -175,9 +162,8 @@ void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double 
 
 namespace {
 
-// A batch of symmetric tops (not spheres, which carry L in the world frame and turn on their own) as
-// rows of plain arrays, so that their closed-form turns run several bodies per instruction (SIMD): the same
-// arithmetic as symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
+// A batch of symmetric tops (spheres included), L in the world frame, as rows of plain arrays, so that their
+// closed-form turns run several bodies per instruction (SIMD): the same arithmetic as symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
 // Rows are filled up to a multiple of kLanes (the last body repeated), so that every body goes through the
 // vector body of the loop and none through a scalar remainder, which could round differently: a body's turn
 // then does not depend on where a batch or a thread's part starts. A body whose angles leave the series'
@@ -205,55 +191,32 @@ std::size_t pad_rows(TopRows& r) {
   return rows;
 }
 
-// Spheres in the rows (L in the world frame, ia = 1/I): the turn of isotropic_turn from the left, with the series
-// always evaluated. L and omega do not change; q and the axis are the results.
-void turn_spheres(TopRows& r, double dt) {
-  constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
-  constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
-  const std::size_t rows = pad_rows(r);
-  for (std::size_t k = 0; k < rows; ++k) {
-    const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k];
-    const double a = 0.5 * r.ia[k] * dt;
-    const double x2 = a * a * (lx * lx + ly * ly + lz * lz);
-    const double f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
-    const double c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
-    r.small[k] = x2 < 0.0025 ? 1.0 : 0.0;
-    Quat q = Quat{c, lx * f, ly * f, lz * f} * Quat{r.qw[k], r.qx[k], r.qy[k], r.qz[k]};
-    renormalise(q);
-    r.qw[k] = q.w, r.qx[k] = q.x, r.qy[k] = q.y, r.qz[k] = q.z;
-    r.ax[k] = 2.0 * (q.x * q.z + q.w * q.y), r.ay[k] = 2.0 * (q.y * q.z - q.w * q.x);
-    r.az[k] = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
-  }
-}
-
 void turn_tops(TopRows& r, double dt) {
   constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
   constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
   const std::size_t rows = pad_rows(r);
   for (std::size_t k = 0; k < rows; ++k) {
     const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k], ia = r.ia[k], ic = r.ic[k];
-    // Turn about L_body by |L| dt / I1: half-angle x, x^2 = a^2 |L|^2 (isotropic_free_rotation).
+    const Quat q0{r.qw[k], r.qx[k], r.qy[k], r.qz[k]};
+    // Turn about L by |L| dt / I1: half-angle x, x^2 = a^2 |L|^2 (isotropic_turn).
     const double a = 0.5 * ia * dt;
     const double x2 = a * a * (lx * lx + ly * ly + lz * lz);
     const double f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
     const double c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
-    // Turn about e3 by Omega dt, half-angle h (small_angle_cos_sin).
-    const double h = lz * (0.5 * (ic - ia) * dt);
+    // Turn about e3 by Omega dt, half-angle h (small_angle_cos_sin); L3 is conserved.
+    const double l3 = dot(Vec3{lx, ly, lz}, body_z_axis(q0));
+    const double h = l3 * (0.5 * (ic - ia) * dt);
     const double h2 = h * h;
     const double sh = h * (1.0 - h2 * i6 * (1.0 - h2 * i20 * (1.0 - h2 * i42)));
     const double ch = 1.0 - 0.5 * h2 * (1.0 - h2 * i12 * (1.0 - h2 * i30 * (1.0 - h2 * i56)));
     r.small[k] = (x2 < 0.0025) & (h2 < 0.0025) ? 1.0 : 0.0;
-    const Quat q1 = Quat{r.qw[k], r.qx[k], r.qy[k], r.qz[k]} * Quat{c, lx * f, ly * f, lz * f};
-    Quat q = times_axis_turn<2>(q1, ch, sh);
-    const double c3 = ch * ch - sh * sh, s3 = 2.0 * sh * ch;
-    const Vec3 l{c3 * lx + s3 * ly, -s3 * lx + c3 * ly, lz};
+    Quat q = times_axis_turn<2>(Quat{c, lx * f, ly * f, lz * f} * q0, ch, sh);
     renormalise(q);
-    const Vec3 w = rotate(q, Vec3{ia * l.x, ia * l.y, ic * l.z});
+    const Vec3 axis = body_z_axis(q);
+    const double spin = (ic - ia) * l3;  // omega = L / I1 + L3 (1/I3 - 1/I1) axis
     r.qw[k] = q.w, r.qx[k] = q.x, r.qy[k] = q.y, r.qz[k] = q.z;
-    r.lx[k] = l.x, r.ly[k] = l.y, r.lz[k] = l.z;
-    r.wx[k] = w.x, r.wy[k] = w.y, r.wz[k] = w.z;
-    r.ax[k] = 2.0 * (q.x * q.z + q.w * q.y), r.ay[k] = 2.0 * (q.y * q.z - q.w * q.x);
-    r.az[k] = 1.0 - 2.0 * (q.x * q.x + q.y * q.y);
+    r.wx[k] = ia * lx + spin * axis.x, r.wy[k] = ia * ly + spin * axis.y, r.wz[k] = ia * lz + spin * axis.z;
+    r.ax[k] = axis.x, r.ay[k] = axis.y, r.az[k] = axis.z;
   }
 }
 
@@ -281,14 +244,12 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
       const std::uint32_t i = tops.body[k];
       if (tops.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
         Quat q = b.orientation[i];
-        Vec3 l = b.angular_momentum[i];
-        symmetric_top_free_rotation(q, l, b.inv_inertia[i], dt);
-        finish(i, q, l);
+        symmetric_top_free_rotation(q, b.angular_momentum[i], b.inv_inertia[i], dt);
+        finish(i, q, b.angular_momentum[i]);
         continue;
       }
       const Quat q{tops.qw[k], tops.qx[k], tops.qy[k], tops.qz[k]};
-      b.orientation[i] = q;
-      b.angular_momentum[i] = {tops.lx[k], tops.ly[k], tops.lz[k]};
+      b.orientation[i] = q;  // L (world frame) is unchanged by the free turn
       b.angular_velocity[i] = {tops.wx[k], tops.wy[k], tops.wz[k]};
       const Vec3 axis{tops.ax[k], tops.ay[k], tops.az[k]};
       b.axis[i] = axis;
@@ -296,41 +257,11 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
     tops.size = 0;
   };
-  TopRows spheres;  // bodies of isotropic inertia: L (world frame, Bodies) and omega are unchanged by the turn
-  const auto flush_spheres = [&] {
-    if (spheres.size == 0) return;
-    turn_spheres(spheres, dt);
-    for (std::size_t k = 0; k < spheres.size; ++k) {
-      const std::uint32_t i = spheres.body[k];
-      Quat q{spheres.qw[k], spheres.qx[k], spheres.qy[k], spheres.qz[k]};
-      Vec3 axis{spheres.ax[k], spheres.ay[k], spheres.az[k]};
-      if (spheres.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
-        q = isotropic_turn(b.angular_momentum[i], b.inv_inertia[i].x, dt) * b.orientation[i];
-        renormalise(q);
-        axis = {2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
-      }
-      b.orientation[i] = q;
-      b.axis[i] = axis;
-      place_balls(w, i, b.position[i], q, axis);
-    }
-    spheres.size = 0;
-  };
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
     b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
-    if (has_isotropic_inertia(inv_i)) {
-      const std::size_t k = spheres.size++;
-      const Quat& q = b.orientation[i];
-      const Vec3& l = b.angular_momentum[i];
-      spheres.body[k] = static_cast<std::uint32_t>(i);
-      spheres.qw[k] = q.w, spheres.qx[k] = q.x, spheres.qy[k] = q.y, spheres.qz[k] = q.z;
-      spheres.lx[k] = l.x, spheres.ly[k] = l.y, spheres.lz[k] = l.z;
-      spheres.ia[k] = inv_i.x, spheres.ic[k] = inv_i.z;
-      if (spheres.size == TopRows::kCapacity) flush_spheres();
-      continue;
-    }
-    if (inv_i.x == inv_i.y) {
+    if (has_axisymmetric_inertia(inv_i)) {
       const std::size_t k = tops.size++;
       const Quat& q = b.orientation[i];
       const Vec3& l = b.angular_momentum[i];
@@ -353,7 +284,6 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
   }
   flush_tops();
-  flush_spheres();
   if (waiting != none) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
     finish(waiting, waiting_q, waiting_l);

@@ -6,9 +6,8 @@
 
 namespace sheetflow {
 
-// Half kick: v += F/M h and angular momentum += R^T T h (body frame), or += T h for a body of isotropic inertia,
-// which carries it in the world frame (Bodies), for every mobile body. Such a body's world angular velocity is
-// refreshed by every kick (its drift leaves it unchanged).
+// Half kick: v += F/M h and angular momentum += T h (world frame: a body with I1 = I2, every grain) or
+// += R^T T h (body frame: any other body; Bodies), for every mobile body.
 // threads > 1 splits the bodies between OpenMP threads (by `split` if given, else evenly); every body is
 // independent, so the result is the same. refresh_angular_velocity: also set the world angular velocity from
 // the new angular momentum.

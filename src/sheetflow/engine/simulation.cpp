@@ -74,7 +74,8 @@ Energies Simulation::energies() const {
   for (std::size_t i = 0; i < b.size(); ++i) {
     if (b.frozen(i)) continue;
     e.translational += 0.5 * b.mass[i] * norm2(b.velocity[i]);
-    e.rotational += 0.5 * dot(b.angular_momentum[i], hadamard(b.inv_inertia[i], b.angular_momentum[i]));
+    const Vec3 l = b.body_frame_angular_momentum(i);
+    e.rotational += 0.5 * dot(l, hadamard(b.inv_inertia[i], l));
     e.potential -= b.mass[i] * dot(world_.gravity, b.position[i]);
   }
   return e;

@@ -18,8 +18,9 @@ namespace {
 // The file: magic, format, program version, payload length and CRC-32 (zlib), then the payload. A run is
 // continued only by the version that wrote it: bit-for-bit continuation needs the same arithmetic.
 constexpr char kMagic[] = "sheetflow-checkpoint";
-// Format 3: a sphere's angular momentum in the world frame (Bodies). Format 2 held every body's in its body
-// frame and is still read, a sphere's turned into the world frame (the same motion; round-off differs).
+// Format 3: the angular momentum of a body with I1 = I2 (every grain) in the world frame (Bodies). Format 2
+// held every body's in its body frame and is still read, a grain's turned into the world frame (the same
+// motion; round-off differs).
 constexpr std::uint32_t kFormat = 3;
 constexpr std::uint32_t kFormatBodyFrameSpins = 2;
 
@@ -69,12 +70,12 @@ struct CheckpointAccess {
     sim.plan_body_split();
     if (sim.fluid_) sim.fluid_->derive_drag_constants();
   }
-  // A format-2 state: its isotropic bodies' angular momenta from the body frame into the world frame.
+  // A format-2 state: the angular momenta of its bodies with I1 = I2 from the body frame into the world frame.
   template <class S>
   static void spins_to_world_frame(S& sim) {
     auto& b = sim.world_.bodies;
     for (std::size_t i = 0; i < b.size(); ++i)
-      if (!b.frozen(i) && b.isotropic(i)) b.angular_momentum[i] = rotate(b.orientation[i], b.angular_momentum[i]);
+      if (!b.frozen(i) && b.axisymmetric(i)) b.angular_momentum[i] = rotate(b.orientation[i], b.angular_momentum[i]);
   }
   // What is computed from the restored state once it has passed `refusal` (it follows the state's indices).
   template <class S>

@@ -14,7 +14,8 @@ namespace sheetflow {
 
 namespace {
 
-// v3: the angular momentum as the integrator carries it (world frame for spheres); v2: in every body's frame.
+// v3: the angular momentum as the integrator carries it (the world frame for I1 = I2: every grain); v2: in every
+// body's frame.
 constexpr const char* kVersionLine = "# sheetflow state v3";
 constexpr const char* kVersion2Line = "# sheetflow state v2";
 constexpr const char* kColumns =

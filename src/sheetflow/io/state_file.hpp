@@ -14,8 +14,8 @@ struct BodyRecord {
   bool frozen = false;
   Vec3 position_m{}, velocity_m_per_s{}, angular_velocity_rad_per_s{};
   Quat orientation{};
-  // Angular momentum (kg m^2/s) as the integrator carries it (Bodies: the body frame, the world frame for a
-  // body of isotropic inertia), from which the angular velocity is derived; storing it makes a restored
+  // Angular momentum (kg m^2/s) as the integrator carries it (Bodies: the world frame for a body with
+  // I1 = I2, every grain; the body frame otherwise), from which the angular velocity is derived; storing it makes a restored
   // state exact.
   Vec3 angular_momentum{};
   // Read from a format-v2 file, which held every body's angular momentum in its body frame.

@@ -40,4 +40,9 @@ constexpr Vec3 rotate(const Quat& q, const Vec3& v) {
 // v_body = R(q)^T v_world.
 constexpr Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conjugate(q), v); }
 
+// R(q) e_z, the third column of the rotation matrix, written out: the world direction of the body z axis.
+constexpr Vec3 body_z_axis(const Quat& q) {
+  return {2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
+}
+
 }  // namespace sheetflow

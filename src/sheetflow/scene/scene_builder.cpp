@@ -216,7 +216,7 @@ void restore_state(World& w, const CaseSpec& spec) {
     // the angular velocity, both of which change the last bits. A hand-edited quaternion stays normalised.
     if (std::abs(norm(r.orientation) - 1.0) < 1e-12) w.bodies.orientation[id] = r.orientation;
     if (!r.frozen) {
-      const bool to_world = r.angular_momentum_in_body_frame && w.bodies.isotropic(id);  // a v2 file's sphere
+      const bool to_world = r.angular_momentum_in_body_frame && w.bodies.axisymmetric(id);  // a v2 file's grain
       w.bodies.angular_momentum[id] = to_world ? rotate(w.bodies.orientation[id], r.angular_momentum)
                                                : r.angular_momentum;
     }

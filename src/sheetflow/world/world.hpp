@@ -49,16 +49,17 @@ struct Wall {
   Vec3 normal{0.0, 0.0, 1.0};
 };
 
-// A body of isotropic inertia (a sphere; I1 = I2 = I3 exactly) has every frame principal: it carries its
-// angular momentum in the world frame, which spares its kicks and drifts every rotation of a vector
-// (docs/MODEL.md). Any other body carries it in its body (principal) frame.
-inline bool has_isotropic_inertia(const Vec3& inv_inertia) {
-  return inv_inertia.x == inv_inertia.y && inv_inertia.y == inv_inertia.z;
-}
+// A body with I1 = I2 (a symmetric top about its z axis: every composite grain, and a sphere) carries its
+// angular momentum in the world frame: the torque-free flow of such a body is two exact turns whatever the
+// frame, and in the world frame its kicks and drifts need no rotation of a vector (docs/MODEL.md). Any other
+// body carries it in its body (principal) frame.
+inline bool has_axisymmetric_inertia(const Vec3& inv_inertia) { return inv_inertia.x == inv_inertia.y; }
 
-// omega = R(q) I^-1 L_body, or I^-1 L_world for an isotropic body (rad/s).
+// omega = R(q) I^-1 L_body; for I1 = I2, L_world / I1 + L3 (1/I3 - 1/I1) axis with L3 = L_world . axis (rad/s).
 inline Vec3 angular_velocity_from(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
-  return has_isotropic_inertia(inv_inertia) ? inv_inertia.x * L : rotate(q, hadamard(inv_inertia, L));
+  if (!has_axisymmetric_inertia(inv_inertia)) return rotate(q, hadamard(inv_inertia, L));
+  const Vec3 axis = body_z_axis(q);
+  return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
 }
 
 // Rigid bodies. Position is the centre of mass; orientation maps body (principal) frame to world.
@@ -67,7 +68,7 @@ struct Bodies {
   std::vector<Vec3> position;          // m
   std::vector<Vec3> velocity;          // m/s
   std::vector<Quat> orientation;       // body -> world
-  std::vector<Vec3> angular_momentum;  // kg m^2/s; body frame, world frame if isotropic (below)
+  std::vector<Vec3> angular_momentum;  // kg m^2/s; world frame if I1 = I2 (above), else body frame
   std::vector<double> mass;            // kg
   std::vector<double> inv_mass;        // 1/kg (0 for frozen bodies)
   std::vector<Vec3> inv_inertia;       // principal, body frame, 1/(kg m^2)
@@ -81,17 +82,17 @@ struct Bodies {
 
   std::size_t size() const { return position.size(); }
   bool frozen(std::size_t i) const { return inv_mass[i] == 0.0; }
-  bool isotropic(std::size_t i) const { return has_isotropic_inertia(inv_inertia[i]); }
+  bool axisymmetric(std::size_t i) const { return has_axisymmetric_inertia(inv_inertia[i]); }
   // The world angular velocity the angular momentum implies (rad/s).
   Vec3 angular_velocity_of(std::size_t i) const {
     return angular_velocity_from(orientation[i], inv_inertia[i], angular_momentum[i]);
   }
   // The angular momentum in the body frame and in the world frame, whichever is carried (kg m^2/s).
   Vec3 body_frame_angular_momentum(std::size_t i) const {
-    return isotropic(i) ? rotate_inverse(orientation[i], angular_momentum[i]) : angular_momentum[i];
+    return axisymmetric(i) ? rotate_inverse(orientation[i], angular_momentum[i]) : angular_momentum[i];
   }
   Vec3 world_frame_angular_momentum(std::size_t i) const {
-    return isotropic(i) ? angular_momentum[i] : rotate(orientation[i], angular_momentum[i]);
+    return axisymmetric(i) ? angular_momentum[i] : rotate(orientation[i], angular_momentum[i]);
   }
 };
 

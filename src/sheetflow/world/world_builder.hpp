@@ -41,8 +41,7 @@ inline void place_balls(World& w, std::size_t i, const Vec3& x, const Quat& q, c
 inline void set_derived_state(World& w, std::size_t i, const Vec3& x, const Quat& q, const Vec3& L) {
   auto& b = w.bodies;
   b.angular_velocity[i] = angular_velocity_from(q, b.inv_inertia[i], L);
-  // R(q) e_z, the third column of the rotation matrix, written out.
-  const Vec3 axis{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x), 1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
+  const Vec3 axis = body_z_axis(q);
   b.axis[i] = axis;
   place_balls(w, i, x, q, axis);
 }
