@@ -58,6 +58,7 @@ inline bool has_axisymmetric_inertia(const Vec3& inv_inertia) { return inv_inert
 // omega = R(q) I^-1 L_body; for I1 = I2, L_world / I1 + L3 (1/I3 - 1/I1) axis with L3 = L_world . axis (rad/s).
 inline Vec3 angular_velocity_from(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
   if (!has_axisymmetric_inertia(inv_inertia)) return rotate(q, hadamard(inv_inertia, L));
+  if (inv_inertia.z == inv_inertia.x) return inv_inertia.x * L;  // a sphere: the same value, without the axis
   const Vec3 axis = body_z_axis(q);
   return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
 }
