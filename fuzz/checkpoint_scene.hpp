@@ -41,7 +41,7 @@ inline std::unique_ptr<Simulation> checkpoint_scene(bool with_fluid) {
 inline std::string checkpoint_header(const std::string& payload) {
   BinaryOut head;
   head.put(std::string("sheetflow-checkpoint"));
-  head.put(std::uint32_t{2});
+  head.put(std::uint32_t{3});  // kFormat of io/checkpoint.cpp
   head.put(std::string(SHEETFLOW_VERSION));
   head.put(static_cast<std::uint64_t>(payload.size()));
   head.put(static_cast<std::uint32_t>(
