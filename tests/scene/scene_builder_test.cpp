@@ -503,10 +503,10 @@ TEST(SceneBuilder, SpheresOfAVersion2StateFileSpinAsTheySpunWhenSaved) {
   for (std::size_t i = 0; i < wa.bodies.size(); ++i) {
     SCOPED_TRACE("body " + std::to_string(i));
     ASSERT_TRUE(wb.bodies.axisymmetric(i));
-    EXPECT_LT(norm(wb.bodies.angular_momentum[i] - wa.bodies.angular_momentum[i]), 1e-15 * norm(wa.bodies.angular_momentum[i]));
-    EXPECT_LT(norm(wb.bodies.angular_velocity[i] - wa.bodies.angular_velocity[i]), 1e-15 * norm(wa.bodies.angular_velocity[i]));
-    EXPECT_GT(norm(wb.bodies.angular_momentum[i] - rotate_inverse(wa.bodies.orientation[i], wa.bodies.angular_momentum[i])), 1e-13)
-      << "the orientation is not trivial";
+    const Vec3 l = wa.bodies.angular_momentum[i], w = wa.bodies.angular_velocity[i];
+    EXPECT_LT(norm(wb.bodies.angular_momentum[i] - l), 1e-15 * norm(l));
+    EXPECT_LT(norm(wb.bodies.angular_velocity[i] - w), 1e-15 * norm(w));
+    EXPECT_GT(norm(l - rotate_inverse(wa.bodies.orientation[i], l)), 1e-13) << "the orientation is not trivial";
   }
 }
 

@@ -115,7 +115,8 @@ inline void split_free_rotation(Quat& qa, Vec3& la, const Vec3& ia, Quat& qb, Ve
 // Isotropic inertia (a sphere; the first turn of a symmetric top): the free rotor turns exactly about omega,
 // which is parallel to L, and L is unchanged in either frame; no splitting is needed. The turn by x = a |L|
 // (a = dt / 2I) needs cos x and sin(x)/|L| = a sin(x)/x, both series in x^2 = a^2 |L|^2 (the tier of
-// small_angle_cos_sin): no square root below |x| = 0.05. This is the quaternion of that turn, about L in whichever frame L is given.
+// small_angle_cos_sin): no square root below |x| = 0.05. This is the quaternion of that turn, about L in
+// whichever frame L is given.
 inline Quat isotropic_turn(const Vec3& L, double inv_i, double dt) {
   const double a = 0.5 * inv_i * dt;
   const double x2 = a * a * norm2(L);
@@ -163,7 +164,8 @@ void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double 
 namespace {
 
 // A batch of symmetric tops (spheres included), L in the world frame, as rows of plain arrays, so that their
-// closed-form turns run several bodies per instruction (SIMD): the same arithmetic as symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
+// closed-form turns run several bodies per instruction (SIMD): the same arithmetic as
+// symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
 // Rows are filled up to a multiple of kLanes (the last body repeated), so that every body goes through the
 // vector body of the loop and none through a scalar remainder, which could round differently: a body's turn
 // then does not depend on where a batch or a thread's part starts. A body whose angles leave the series'

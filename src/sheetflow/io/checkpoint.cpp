@@ -174,8 +174,8 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
   }
   if (magic == "sheetflow-checkpoint-1")
     throw std::runtime_error(path + ": a checkpoint of an earlier sheetflow (format 1); this is sheetflow " +
-                             SHEETFLOW_VERSION + " (format " + std::to_string(kFormat) + "). Continue it with the program that wrote it, or "
-                             "start the run again with --overwrite");
+                             SHEETFLOW_VERSION + " (format " + std::to_string(kFormat) +
+                             "). Continue it with the program that wrote it, or start the run again with --overwrite");
   if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint (damaged or another file)");
   const auto format = head.get<std::uint32_t>();
   head.get(version);
