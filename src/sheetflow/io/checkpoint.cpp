@@ -75,7 +75,8 @@ struct CheckpointAccess {
   static void spins_to_world_frame(S& sim) {
     auto& b = sim.world_.bodies;
     for (std::size_t i = 0; i < b.size(); ++i)
-      if (!b.frozen(i) && b.axisymmetric(i)) b.angular_momentum[i] = rotate(b.orientation[i], b.angular_momentum[i]);
+      if (!b.frozen(i))
+        b.angular_momentum[i] = carried_angular_momentum(b.orientation[i], b.inv_inertia[i], b.angular_momentum[i]);
   }
   // What is computed from the restored state once it has passed `refusal` (it follows the state's indices).
   template <class S>

@@ -215,11 +215,11 @@ void restore_state(World& w, const CaseSpec& spec) {
     // Exactly the saved state: add_body renormalises the quaternion and derives the angular momentum from
     // the angular velocity, both of which change the last bits. A hand-edited quaternion stays normalised.
     if (std::abs(norm(r.orientation) - 1.0) < 1e-12) w.bodies.orientation[id] = r.orientation;
-    if (!r.frozen) {
-      const bool to_world = r.angular_momentum_in_body_frame && w.bodies.axisymmetric(id);  // a v2 file's grain
-      w.bodies.angular_momentum[id] = to_world ? rotate(w.bodies.orientation[id], r.angular_momentum)
-                                               : r.angular_momentum;
-    }
+    if (!r.frozen)
+      w.bodies.angular_momentum[id] = r.angular_momentum_in_body_frame  // a v2 file
+                                          ? carried_angular_momentum(w.bodies.orientation[id],
+                                                                     w.bodies.inv_inertia[id], r.angular_momentum)
+                                          : r.angular_momentum;
     update_derived_state(w, id);
   }
   w.time = s.time_s;

@@ -63,6 +63,11 @@ inline Vec3 angular_velocity_from(const Quat& q, const Vec3& inv_inertia, const 
   return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
 }
 
+// The angular momentum to carry (above) for a body-frame one: R(q) L_body if I1 = I2, else L_body itself.
+inline Vec3 carried_angular_momentum(const Quat& q, const Vec3& inv_inertia, const Vec3& l_body) {
+  return has_axisymmetric_inertia(inv_inertia) ? rotate(q, l_body) : l_body;
+}
+
 // Rigid bodies. Position is the centre of mass; orientation maps body (principal) frame to world.
 // Frozen bodies (inv_mass = 0) never move and act as walls of infinite mass (fixed balls).
 struct Bodies {

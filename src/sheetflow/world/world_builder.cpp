@@ -34,7 +34,7 @@ std::uint32_t add_body(World& w, const CompositeShape& shape, double density, co
   b.orientation.push_back(q);
   // The frame of the angular momentum follows the inertia (Bodies: the world frame if I1 = I2).
   const Vec3 l_body = hadamard(inertia, rotate_inverse(q, init.angular_velocity));
-  b.angular_momentum.push_back(init.frozen ? Vec3{} : has_axisymmetric_inertia(inertia) ? rotate(q, l_body) : l_body);
+  b.angular_momentum.push_back(init.frozen ? Vec3{} : carried_angular_momentum(q, inertia, l_body));
   b.mass.push_back(mass);
   b.inv_mass.push_back(init.frozen ? 0.0 : 1.0 / mass);
   b.inv_inertia.push_back(init.frozen ? Vec3{} : Vec3{1.0 / inertia.x, 1.0 / inertia.y, 1.0 / inertia.z});
