@@ -211,14 +211,17 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
   }
 }
 
-TEST(Examples, TheSetupSweepChangesTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
+TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
   const CaseSpec base = figure3_case();
-  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
+  ASSERT_EQ(base.grains[0].placement, Placement::random);
+  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 50u)) {
     const bool rough = c.fixed_layer.ball_diameter_m > 0.0, row = c.fixed_row.ball_diameter_m > 0.0;
     const bool deep = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == base.domain.length_x_m;
     const bool wide = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == 2 * base.domain.length_x_m;
+    const bool lattice = c.grains[0].placement == Placement::lattice;
     EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << name;
-    EXPECT_EQ(rough + deep + wide, name.find("reference") != std::string::npos ? 0 : 1) << name;
+    EXPECT_EQ(rough + deep + wide + lattice, name.find("reference") != std::string::npos ? 0 : 1) << name;
+    EXPECT_EQ(lattice, name.find("lattice") != std::string::npos) << name;
     EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
     EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << name;
   }

@@ -18,6 +18,7 @@ CriticalAngleRow row(double gamma2, std::uint64_t seed, double critical, double 
   r.critical_deg = critical;
   r.failure_deg = critical + 0.1;
   r.repose_deg = repose;
+  r.slip_deg = critical - 0.3;
   r.failed = true;
   r.d_n_m = 0.005 + 1e-19 * static_cast<double>(seed);
   r.factors = {0.88, 0.91, 0.79, 0.94, 0.84};
@@ -40,6 +41,7 @@ TEST(CriticalAngleTable, RowsReadBackExactly) {
     EXPECT_EQ((*back)[i].gamma2_rad, rows[i].gamma2_rad);
     EXPECT_EQ((*back)[i].seed, rows[i].seed);
     EXPECT_EQ((*back)[i].critical_deg, rows[i].critical_deg);
+    EXPECT_EQ((*back)[i].slip_deg, rows[i].slip_deg);
     EXPECT_EQ((*back)[i].d_n_m, rows[i].d_n_m);
     EXPECT_EQ((*back)[i].steps, rows[i].steps);
     EXPECT_EQ((*back)[i].wall_seconds, rows[i].wall_seconds);
@@ -47,6 +49,27 @@ TEST(CriticalAngleTable, RowsReadBackExactly) {
   }
   EXPECT_TRUE(std::isnan((*back)[1].repose_deg));
   EXPECT_FALSE(read_critical_angle_csv(tmp.file("absent.csv")).has_value());
+}
+
+TEST(CriticalAngleTable, AFileWrittenBeforeTheSlipColumnIsReadWithoutASlipAngle) {
+  testing::TempFolder tmp;
+  std::ofstream(tmp.file("old.csv"))
+      << "r2_over_r1,gamma2_rad,gamma2_over_pi,seed,critical_angle_deg,failure_angle_deg,repose_angle_deg,failed,"
+         "d_n_m,corey,mps,wadell_operational,wadell_true,krumbein,holds,steps,wall_s\n"
+         "0.5,0,0,2,17.2,17.3,16.1,1,0.005,1,1,1,1,1,173,11242713,654.5\n";
+  const auto back = read_critical_angle_csv(tmp.file("old.csv"));
+  ASSERT_TRUE(back.has_value());
+  ASSERT_EQ(back->size(), 1u);
+  const CriticalAngleRow& r = back->front();
+  EXPECT_EQ(r.seed, 2u);
+  EXPECT_EQ(r.critical_deg, 17.2);
+  EXPECT_EQ(r.repose_deg, 16.1);
+  EXPECT_TRUE(std::isnan(r.slip_deg));
+  EXPECT_TRUE(r.failed);
+  EXPECT_EQ(r.d_n_m, 0.005);
+  EXPECT_EQ(r.holds, 173u);
+  EXPECT_EQ(r.steps, 11242713u);
+  EXPECT_EQ(r.wall_seconds, 654.5);
 }
 
 TEST(CriticalAngleTable, SummaryHasTheMeanAndSampleStandardDeviationPerShape) {
@@ -59,6 +82,8 @@ TEST(CriticalAngleTable, SummaryHasTheMeanAndSampleStandardDeviationPerShape) {
             std::string::npos)
       << json;
   EXPECT_NE(json.find("\"critical_angle_deg\": {\"n\": 1, \"mean\": 30, \"sd\": null}"), std::string::npos) << json;
+  // Slip angles 0.3 below each critical angle: 19.7, 21.7, 23.7 (sd 2).
+  EXPECT_NE(json.find("\"slip_angle_deg\": {\"n\": 3, \"mean\": 21.7, \"sd\": 2}"), std::string::npos) << json;
 }
 
 }  // namespace

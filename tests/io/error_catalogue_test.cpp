@@ -517,6 +517,12 @@ TEST(ErrorCatalogue, CriticalAngleValuesOutOfRangeAreRefusedNamingTheKey) {
       {angle("max_deg = 90\n"), "case.toml:5: `critical_angle.max_deg`: must be in (0, 90) degrees"},
       {angle("failure_displacement = 0\n"),
        "case.toml:5: `critical_angle.failure_displacement`: must be positive (grain diameters)"},
+      {angle("failure_displacement = 1.0\nslip_displacement = 1.5\n"),
+       "case.toml:6: `critical_angle.slip_displacement`: must be in (0, failure_displacement] grain diameters (a "
+       "stricter criterion than the run's)"},
+      {angle("coarse_step_deg = 1.0\nslip_displacement = 0.05\n"),
+       "case.toml:6: `critical_angle.slip_displacement`: applies only to the plain protocol (coarse_step_deg = 0): a "
+       "bracketing run's holds depend on its criterion; remove it or set coarse_step_deg = 0"},
       {angle("repose_step_deg = -1\n"),
        "case.toml:5: `critical_angle.repose_step_deg`: must be >= 0 degrees (0: no repose measurement)"},
       {angle("rest_speed = 0.2\n"),

@@ -146,6 +146,59 @@ TEST(CriticalAngle, ATiltStoppedAfterEveryHoldAndRestoredFromItsCheckpointEndsAs
   }
 }
 
+// Why one run can report two criteria: until its first hold above a threshold, a plain run's holds do not
+// depend on the threshold, so a run with a loose criterion (1 d_n) read at a strict one (0.1 d_n) must give
+// the strict run's critical angle exactly, and cannot stand less steep by its own.
+TEST(CriticalAngle, ARunWithALooseCriterionGivesTheStrictCriterionsAngleExactly) {
+  const auto plain = [](double failure) {
+    std::string text = reduced_case(0.5, R"(["0.625pi"])", 1);
+    text.replace(text.find("coarse_step_deg = 4.0"), 21, "coarse_step_deg = 0.0");
+    text.replace(text.find("failure_displacement = 0.1"), 26, "failure_displacement = " + std::to_string(failure));
+    text.replace(text.find("max_deg = 45.0"), 14, "start_deg = 15.0\nmax_deg = 45.0");  // CI time
+    const CaseSpec spec = parse(text);
+    return run_critical_angle_job(spec, critical_angle_jobs(spec).at(0));
+  };
+  const CriticalAngleOutcome strict = plain(0.1), loose = plain(1.0);
+  ASSERT_TRUE(strict.tilt.failed);
+  ASSERT_TRUE(loose.tilt.failed);
+  ASSERT_FALSE(std::isnan(strict.tilt.critical_deg)) << "the bed held at the first angle";
+  std::printf("[ measured ] beach-sand composites, 1 deg steps: critical angle %.1f deg at 0.1 d_n, %.1f deg at 1 d_n; "
+              "the 1 d_n run read at 0.1 d_n: %.1f deg\n",
+              strict.tilt.critical_deg, loose.tilt.critical_deg, loose.slip_deg);
+  EXPECT_EQ(loose.slip_deg, strict.tilt.critical_deg);
+  EXPECT_EQ(strict.slip_deg, strict.tilt.critical_deg) << "at its own threshold a run reads its own angle";
+  EXPECT_GE(loose.tilt.critical_deg, strict.tilt.critical_deg);
+  // The two runs are one run up to the strict one's failure, hold for hold.
+  std::size_t shared = 0;
+  while (shared < strict.tilt.holds.size() && strict.tilt.holds[shared].phase == HoldRecord::Phase::refine) ++shared;
+  ASSERT_LE(shared, loose.tilt.holds.size());
+  for (std::size_t k = 0; k < shared; ++k)
+    EXPECT_EQ(loose.tilt.holds[k].mean_displacement_m, strict.tilt.holds[k].mean_displacement_m) << "hold " << k;
+}
+
+TEST(CriticalAngle, TheStrictCriterionsAngleIsTheLastAngleBeforeTheFirstHoldAboveIt) {
+  TiltSettings s;
+  s.step_deg = 0.5;
+  s.start_deg = 2.0;
+  TiltResult r;
+  const auto hold = [&](HoldRecord::Phase phase, double angle, double moved_m) {
+    HoldRecord h;
+    h.phase = phase;
+    h.angle_deg = angle;
+    h.mean_displacement_m = moved_m;
+    r.holds.push_back(h);
+  };
+  hold(HoldRecord::Phase::refine, 2.0, 1e-6);
+  hold(HoldRecord::Phase::refine, 2.5, 3e-4);
+  hold(HoldRecord::Phase::refine, 3.0, 2e-3);
+  hold(HoldRecord::Phase::repose, 2.5, 5e-4);
+  EXPECT_EQ(critical_deg_at_threshold(r, s, 1e-3), 2.5);
+  EXPECT_EQ(critical_deg_at_threshold(r, s, 1e-4), 2.0);
+  EXPECT_EQ(critical_deg_at_threshold(r, s, 3e-4), 2.5) << "above, not at, the threshold";
+  EXPECT_TRUE(std::isnan(critical_deg_at_threshold(r, s, 1e-7))) << "the first hold already moved";
+  EXPECT_TRUE(std::isnan(critical_deg_at_threshold(r, s, 1e-2))) << "no hold moved that far";
+}
+
 TEST(Tilt, GravityTurnsAboutYWithTheDownSlopeTowardsPlusX) {
   World w;
   set_tilt(w, 9.81, 30.0);

@@ -120,9 +120,11 @@ int run(const RunOptions& a) {
         if (!a.quiet) {
           const double per_job = busy_seconds / static_cast<double>(finished);
           const double eta = per_job * static_cast<double>(todo - finished) / a.jobs;
-          std::fprintf(stderr, "repeat %zu of %zu done (%s): critical %.2f deg, repose %.2f deg, %.0f s; ETA %s\n",
-                       finished, todo, job.name().c_str(), row.critical_deg, row.repose_deg, out.wall_seconds,
-                       format_duration(eta).c_str());
+          std::fprintf(stderr,
+                       "repeat %zu of %zu done (%s): critical %.2f deg, repose %.2f deg, by the slip criterion %.2f deg, "
+                       "%.0f s; ETA %s\n",
+                       finished, todo, job.name().c_str(), row.critical_deg, row.repose_deg, row.slip_deg,
+                       out.wall_seconds, format_duration(eta).c_str());
         }
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);

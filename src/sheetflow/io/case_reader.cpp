@@ -283,6 +283,11 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   a.start_deg = t.number("start_deg", a.start_deg);
   a.max_deg = t.number("max_deg", a.max_deg);
   a.failure_displacement = t.number("failure_displacement", a.failure_displacement);
+  const bool plain = a.coarse_step_deg == 0.0;
+  if (!plain)
+    t.forbid("slip_displacement", "applies only to the plain protocol (coarse_step_deg = 0): a bracketing run's "
+                                  "holds depend on its criterion; remove it or set coarse_step_deg = 0");
+  a.slip_displacement = t.number("slip_displacement", std::min(a.slip_displacement, a.failure_displacement));
   a.repose_step_deg = t.number("repose_step_deg", a.repose_step_deg);
   a.rest_speed = t.number("rest_speed", a.rest_speed);
   a.end_hold_at_rest = t.boolean("end_hold_at_rest").value_or(a.end_hold_at_rest);
@@ -295,6 +300,8 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   t.require(a.start_deg >= 0.0 && a.start_deg < a.max_deg, "start_deg", "must be in [0, max_deg)");
   t.require(a.max_deg > 0.0 && a.max_deg < 90.0, "max_deg", "must be in (0, 90) degrees");
   t.require(a.failure_displacement > 0.0, "failure_displacement", "must be positive (grain diameters)");
+  t.require(a.slip_displacement > 0.0 && a.slip_displacement <= a.failure_displacement, "slip_displacement",
+            "must be in (0, failure_displacement] grain diameters (a stricter criterion than the run's)");
   t.require(a.repose_step_deg >= 0.0, "repose_step_deg", "must be >= 0 degrees (0: no repose measurement)");
   t.require(a.rest_speed >= 0.0 && a.rest_speed < a.failure_displacement, "rest_speed",
             "must be in [0, failure_displacement) grain diameters per second (0: never test for rest)");
@@ -588,6 +595,8 @@ std::string write_case_toml(const CaseSpec& c) {
                                               {"rest_speed", a->rest_speed},
                                               {"end_hold_at_rest", a->end_hold_at_rest},
                                               {"min_hold_s", a->min_hold_s}});
+    if (a->coarse_step_deg == 0.0)
+      root["critical_angle"].as_table()->insert("slip_displacement", a->slip_displacement);
   }
   std::ostringstream out;
   out << "# Resolved case: every key with its value, defaults made explicit (sheetflow " SHEETFLOW_VERSION ").\n";

@@ -126,6 +126,10 @@ struct CriticalAngleSpec {
   double start_deg = 0.0;               // first angle of the tilt
   double max_deg = 60.0;                // give up above this angle
   double failure_displacement = 0.1;    // mean down-slope displacement during one hold, in grain diameters
+  // Plain protocol: also report the angle a stricter criterion (this displacement, grain diameters, at most
+  // failure_displacement) would have given: the run's holds up to there are that run's holds exactly.
+  // Default: 0.1, or failure_displacement if smaller. Not used by the bracket protocol.
+  double slip_displacement = 0.1;
   double repose_step_deg = 0.1;         // step back after failure; 0 = no repose measurement
   // At rest: no grain moved faster than rest_speed (grain diameters per second) over two check intervals.
   double rest_speed = 0.001;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -62,6 +63,7 @@ CriticalAngleRow to_row(const CriticalAngleOutcome& o) {
   r.critical_deg = o.tilt.critical_deg;
   r.failure_deg = o.tilt.failure_deg;
   r.repose_deg = o.tilt.repose_deg;
+  r.slip_deg = o.slip_deg;
   r.failed = o.tilt.failed;
   r.d_n_m = o.d_n_m;
   r.factors = o.factors;
@@ -71,15 +73,25 @@ CriticalAngleRow to_row(const CriticalAngleOutcome& o) {
   return r;
 }
 
+namespace {
+
+// The header of files written before the slip column was added; such files are still read.
+const char* const kHeaderWithoutSlip =
+    "r2_over_r1,gamma2_rad,gamma2_over_pi,seed,critical_angle_deg,failure_angle_deg,repose_angle_deg,failed,"
+    "d_n_m,corey,mps,wadell_operational,wadell_true,krumbein,holds,steps,wall_s";
+
+}  // namespace
+
 std::string critical_angle_csv_header() {
-  return "r2_over_r1,gamma2_rad,gamma2_over_pi,seed,critical_angle_deg,failure_angle_deg,repose_angle_deg,failed,"
-         "d_n_m,corey,mps,wadell_operational,wadell_true,krumbein,holds,steps,wall_s";
+  return "r2_over_r1,gamma2_rad,gamma2_over_pi,seed,critical_angle_deg,failure_angle_deg,repose_angle_deg,"
+         "slip_angle_deg,failed,d_n_m,corey,mps,wadell_operational,wadell_true,krumbein,holds,steps,wall_s";
 }
 
 std::string to_csv_line(const CriticalAngleRow& r) {
   std::ostringstream o;
   o << num(r.r2_over_r1) << ',' << num(r.gamma2_rad) << ',' << num(r.gamma2_rad / std::numbers::pi) << ',' << r.seed
-    << ',' << num(r.critical_deg) << ',' << num(r.failure_deg) << ',' << num(r.repose_deg) << ',' << (r.failed ? 1 : 0)
+    << ',' << num(r.critical_deg) << ',' << num(r.failure_deg) << ',' << num(r.repose_deg) << ',' << num(r.slip_deg)
+    << ',' << (r.failed ? 1 : 0)
     << ',' << num(r.d_n_m) << ',' << num(r.factors.corey) << ',' << num(r.factors.mps) << ','
     << num(r.factors.wadell_operational) << ',' << num(r.factors.wadell_true) << ',' << num(r.factors.krumbein) << ','
     << r.holds << ',' << r.steps << ',' << num(r.wall_seconds);
@@ -90,8 +102,10 @@ std::optional<std::vector<CriticalAngleRow>> read_critical_angle_csv(const std::
   std::ifstream in(path);
   if (!in) return std::nullopt;
   std::string line;
-  if (!std::getline(in, line) || line != critical_angle_csv_header())
+  if (!std::getline(in, line) || (line != critical_angle_csv_header() && line != kHeaderWithoutSlip))
     throw std::runtime_error(path + ": not a critical_angle.csv of this version (header differs)");
+  const bool with_slip = line == critical_angle_csv_header();
+  const std::size_t columns = with_slip ? 18 : 17;
   std::vector<CriticalAngleRow> rows;
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
@@ -105,7 +119,11 @@ std::optional<std::vector<CriticalAngleRow>> read_critical_angle_csv(const std::
       if (!x) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": `" + cell + "` is not a number");
       v.push_back(*x);
     }
-    if (v.size() != 17) throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected 17 columns");
+    if (v.size() != columns)
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(columns) +
+                               " columns");
+    // Without the slip column the later columns sit one to the left.
+    if (!with_slip) v.insert(v.begin() + 7, std::numeric_limits<double>::quiet_NaN());
     CriticalAngleRow r;
     r.r2_over_r1 = v[0];
     r.gamma2_rad = v[1];
@@ -113,12 +131,13 @@ std::optional<std::vector<CriticalAngleRow>> read_critical_angle_csv(const std::
     r.critical_deg = v[4];
     r.failure_deg = v[5];
     r.repose_deg = v[6];
-    r.failed = v[7] != 0.0;
-    r.d_n_m = v[8];
-    r.factors = {v[9], v[10], v[11], v[12], v[13]};
-    r.holds = static_cast<std::size_t>(v[14]);
-    r.steps = static_cast<std::uint64_t>(v[15]);
-    r.wall_seconds = v[16];
+    r.slip_deg = v[7];
+    r.failed = v[8] != 0.0;
+    r.d_n_m = v[9];
+    r.factors = {v[10], v[11], v[12], v[13], v[14]};
+    r.holds = static_cast<std::size_t>(v[15]);
+    r.steps = static_cast<std::uint64_t>(v[16]);
+    r.wall_seconds = v[17];
     rows.push_back(r);
   }
   return rows;
@@ -148,7 +167,7 @@ std::string critical_angle_summary_json(const std::vector<CriticalAngleRow>& row
   std::ostringstream o;
   o << "{\n  \"shapes\": [";
   for (std::size_t k = 0; k < shapes.size(); ++k) {
-    std::vector<double> crit, rep;
+    std::vector<double> crit, rep, slip;
     const CriticalAngleRow* any = nullptr;
     std::size_t not_failed = 0;
     for (const auto& r : rows) {
@@ -156,9 +175,10 @@ std::string critical_angle_summary_json(const std::vector<CriticalAngleRow>& row
       any = &r;
       crit.push_back(r.failed ? r.critical_deg : NAN);
       rep.push_back(r.repose_deg);
+      slip.push_back(r.slip_deg);
       not_failed += !r.failed;
     }
-    const Stats c = stats(crit), p = stats(rep);
+    const Stats c = stats(crit), p = stats(rep), sl = stats(slip);
     o << (k ? "," : "") << "\n    {\"r2_over_r1\": " << json_num(shapes[k].first)
       << ", \"gamma2_rad\": " << json_num(shapes[k].second)
       << ", \"gamma2_over_pi\": " << json_num(shapes[k].second / std::numbers::pi)
@@ -166,7 +186,9 @@ std::string critical_angle_summary_json(const std::vector<CriticalAngleRow>& row
       << ", \"krumbein\": " << json_num(any->factors.krumbein) << ", \"d_n_m\": " << json_num(any->d_n_m)
       << ",\n     \"critical_angle_deg\": {\"n\": " << c.n << ", \"mean\": " << json_num(c.mean)
       << ", \"sd\": " << json_num(c.sd) << "}, \"repose_angle_deg\": {\"n\": " << p.n
-      << ", \"mean\": " << json_num(p.mean) << ", \"sd\": " << json_num(p.sd) << "}, \"repeats_without_failure\": "
+      << ", \"mean\": " << json_num(p.mean) << ", \"sd\": " << json_num(p.sd) << "}, \"slip_angle_deg\": {\"n\": "
+      << sl.n << ", \"mean\": " << json_num(sl.mean) << ", \"sd\": " << json_num(sl.sd)
+      << "}, \"repeats_without_failure\": "
       << not_failed << "}";
   }
   o << "\n  ]\n}\n";

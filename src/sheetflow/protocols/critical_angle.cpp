@@ -161,7 +161,10 @@ CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const Critical
     };
     tilt.save = control.save;
   }
-  const bool finished = TiltProtocol(tilt_settings(a, out.d_n_m), g).run(*sim, out.tilt, on_hold, tilt);
+  const TiltSettings settings = tilt_settings(a, out.d_n_m);
+  const bool finished = TiltProtocol(settings, g).run(*sim, out.tilt, on_hold, tilt);
+  if (a.coarse_step_deg == 0.0)
+    out.slip_deg = critical_deg_at_threshold(out.tilt, settings, a.slip_displacement * out.d_n_m);
   return done(finished);
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ CaseSpec case_for_job(const CaseSpec& spec, const CriticalAngleJob& job);
 struct CriticalAngleOutcome {
   CriticalAngleJob job;
   TiltResult tilt;
+  // Plain protocol: the critical angle by the stricter slip_displacement criterion (critical_deg_at_threshold);
+  // NaN for the bracket protocol.
+  double slip_deg = std::numeric_limits<double>::quiet_NaN();
   double d_n_m = 0.0;  // volume-equivalent diameter of the grains
   ShapeFactors factors;
   double wall_seconds = 0.0;

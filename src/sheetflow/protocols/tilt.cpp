@@ -114,6 +114,15 @@ TiltProgress TiltProgress::decode(const std::string& bytes) {
   return p;
 }
 
+double critical_deg_at_threshold(const TiltResult& r, const TiltSettings& s, double threshold_m) {
+  for (const HoldRecord& h : r.holds) {
+    if (h.phase != HoldRecord::Phase::refine || !(h.mean_displacement_m > threshold_m)) continue;
+    const double last = h.angle_deg - s.step_deg;  // as the protocol computes it on failure
+    return last >= s.start_deg - 1e-9 ? last : std::numeric_limits<double>::quiet_NaN();
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
 TiltResult TiltProtocol::run(Simulation& sim, const HoldCallback& on_hold) const {
   TiltResult r;
   run(sim, r, on_hold, TiltControl{});

@@ -48,6 +48,12 @@ struct TiltResult {
 
 using HoldCallback = std::function<void(const HoldRecord&)>;
 
+// The critical angle the plain protocol would have returned with failure_displacement_m = threshold_m, read
+// from a plain run with a looser (or the same) threshold: a run's holds do not depend on its threshold until
+// the first one above it, so the first refine hold above threshold_m is that run's failure exactly. NaN if no
+// hold exceeded it, or if the very first one did (as TiltResult::critical_deg).
+double critical_deg_at_threshold(const TiltResult& r, const TiltSettings& s, double threshold_m);
+
 // Gravity of magnitude g_m_per_s2 turned by angle in the x-z plane (about -y) so that its x component is
 // positive: the bed falls towards +x (down-slope).
 void set_tilt(World& world, double g_m_per_s2, double angle_deg);
