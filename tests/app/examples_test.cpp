@@ -197,12 +197,16 @@ std::vector<std::pair<std::string, CaseSpec>> sweep_cases(const char* file, std:
 
 TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
   const CaseSpec base = figure3_case();
-  for (const auto& [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 60u)) {
+  // Figure 3 fails a hold at 1 d_n and reports the 0.1 d_n slip angle beside it: both criteria in every case.
+  EXPECT_EQ(base.critical_angle->failure_displacement, 1.0);
+  EXPECT_EQ(base.critical_angle->slip_displacement, 0.1);
+  for (const auto& [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 50u)) {
     ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u);
     const bool sphere = c.critical_angle->gamma2_rad[0] == 0.0;
     // How many settings differ from figure 3's: hold time, failure criterion, hidden caps, rolling resistance.
     const int changed = (c.critical_angle->hold_s != base.critical_angle->hold_s) +
                         (c.critical_angle->failure_displacement != base.critical_angle->failure_displacement) +
+                        (c.critical_angle->slip_displacement != base.critical_angle->slip_displacement) +
                         (c.contact.hidden_cap_filter != base.contact.hidden_cap_filter) +
                         (c.material.contact.rolling_friction != base.material.contact.rolling_friction);
     const bool reference = name.find("reference") != std::string::npos;

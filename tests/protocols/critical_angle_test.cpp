@@ -155,6 +155,7 @@ TEST(CriticalAngle, ARunWithALooseCriterionGivesTheStrictCriterionsAngleExactly)
     text.replace(text.find("coarse_step_deg = 4.0"), 21, "coarse_step_deg = 0.0");
     text.replace(text.find("failure_displacement = 0.1"), 26, "failure_displacement = " + std::to_string(failure));
     text.replace(text.find("max_deg = 45.0"), 14, "start_deg = 15.0\nmax_deg = 45.0");  // CI time
+    text.replace(text.find("repose_step_deg = 0.0"), 21, "repose_step_deg = 1.0");
     const CaseSpec spec = parse(text);
     return run_critical_angle_job(spec, critical_angle_jobs(spec).at(0));
   };
@@ -174,6 +175,18 @@ TEST(CriticalAngle, ARunWithALooseCriterionGivesTheStrictCriterionsAngleExactly)
   ASSERT_LE(shared, loose.tilt.holds.size());
   for (std::size_t k = 0; k < shared; ++k)
     EXPECT_EQ(loose.tilt.holds[k].mean_displacement_m, strict.tilt.holds[k].mean_displacement_m) << "hold " << k;
+  // Stepping back, the loose run's bed has stopped only once a hold moves no more than 0.1 d_n.
+  const double slip_m = 0.1 * loose.d_n_m;
+  ASSERT_FALSE(std::isnan(loose.tilt.repose_deg));
+  int repose_holds = 0;
+  for (const HoldRecord& h : loose.tilt.holds) {
+    if (h.phase != HoldRecord::Phase::repose) continue;
+    ++repose_holds;
+    const bool last = h.angle_deg == loose.tilt.repose_deg;
+    EXPECT_EQ(h.mean_displacement_m <= slip_m, last) << "repose hold at " << h.angle_deg << " deg";
+    EXPECT_EQ(h.moved, !last);
+  }
+  std::printf("[ measured ] the 1 d_n run stopped at %.1f deg after %d holds back\n", loose.tilt.repose_deg, repose_holds);
 }
 
 TEST(CriticalAngle, TheStrictCriterionsAngleIsTheLastAngleBeforeTheFirstHoldAboveIt) {

@@ -127,7 +127,8 @@ struct CriticalAngleSpec {
   double max_deg = 60.0;                // give up above this angle
   double failure_displacement = 0.1;    // mean down-slope displacement during one hold, in grain diameters
   // Plain protocol: also report the angle a stricter criterion (this displacement, grain diameters, at most
-  // failure_displacement) would have given: the run's holds up to there are that run's holds exactly.
+  // failure_displacement) would have given: the run's holds up to there are that run's holds exactly. It is
+  // also the repose criterion: stepping back, the bed has stopped once a hold moves no more than this.
   // Default: 0.1, or failure_displacement if smaller. Not used by the bracket protocol.
   double slip_displacement = 0.1;
   double repose_step_deg = 0.1;         // step back after failure; 0 = no repose measurement

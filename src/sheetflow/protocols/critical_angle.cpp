@@ -59,6 +59,9 @@ TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n) {
   s.max_deg = a.max_deg;
   s.failure_displacement_m = a.failure_displacement * d_n;
   s.repose_step_deg = a.repose_step_deg;
+  // The bed has stopped when it moves no more than the stricter criterion allows (the failure criterion when
+  // the two are equal, as by default).
+  if (a.coarse_step_deg == 0.0) s.repose_displacement_m = a.slip_displacement * d_n;
   s.rest_speed_m_per_s = a.rest_speed * d_n;
   s.end_hold_at_rest = a.end_hold_at_rest;
   s.min_hold_s = a.min_hold_s;

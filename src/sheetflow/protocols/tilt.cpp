@@ -70,7 +70,8 @@ bool TiltProtocol::hold_at(Simulation& sim, double angle, HoldRecord::Phase phas
   h.mean_displacement_m = m.mean_displacement_m;
   h.held_s = m.held_s;
   h.rest_at_s = m.rest_at_s;
-  h.moved = h.mean_displacement_m > s_.failure_displacement_m;
+  const bool repose = phase == HoldRecord::Phase::repose && s_.repose_displacement_m > 0.0;
+  h.moved = h.mean_displacement_m > (repose ? s_.repose_displacement_m : s_.failure_displacement_m);
   r.holds.push_back(h);
   if (on_hold) on_hold(h);
   return h.moved;

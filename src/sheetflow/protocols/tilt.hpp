@@ -20,6 +20,8 @@ struct TiltSettings {
   double max_deg = 60.0;
   double failure_displacement_m = 0.0;  // mean down-slope displacement of mobile bodies in one hold
   double repose_step_deg = 0.1;   // 0: no repose measurement
+  // Stepping back, motion has stopped once a hold moves no more than this (m); 0: the failure threshold.
+  double repose_displacement_m = 0.0;
   double check_interval_s = 0.01; // displacement bookkeeping interval (bodies move < L/2 in it)
   // The bed is at rest when no mobile body's centre moved more than rest_speed_m_per_s * interval in each
   // of two consecutive check intervals. 0: never tested.
