@@ -3,7 +3,8 @@
 paper's figure 3: the critical angle of the tilted bed against the Corey shape factor c/sqrt(ab) of the grain,
 each repeat as a small symbol, the mean ± 1 sample standard deviation over the repeats of a shape as a large
 one (composites joined per R2/R1 series, spheres apart), the angle of repose likewise where it was measured,
-and the paper's two values for reference. Repeats in which the bed never failed are left out of the means
+the angle of the first slip (slip_angle_deg, the stricter criterion read from the same runs) where it differs
+from the critical angle, and the paper's two values for reference. Repeats in which the bed never failed are left out of the means
 (as in summary.json) and counted in the legend.
 
 Reads critical_angle.csv (one row per repeat) or, for a sweep that has not finished, the rows of the repeats
@@ -27,8 +28,31 @@ PAPER = [(1.0, 26.0), (0.8807, 32.9)]
 MARKERS = ["s", "^", "D", "v", "P"]
 
 
-# The columns of critical_angle.csv this figure reads.
+# The columns of critical_angle.csv this figure reads; SLIP only in files that have it (later versions).
 COLUMNS = ["r2_over_r1", "gamma2_rad", "gamma2_over_pi", "critical_angle_deg", "repose_angle_deg", "failed", "corey"]
+SLIP = "slip_angle_deg"
+
+
+def number(text):
+    return float(text) if text not in ("", None) else float("nan")
+
+
+def slip_label(run):
+    """What the slip angles are, from the run's resolved case where it has one (a sweep's cases may differ)."""
+    try:
+        import tomllib
+        with open(os.path.join(run, "case.resolved.toml"), "rb") as f:
+            return f"first slip > {tomllib.load(f)['critical_angle']['slip_displacement']:g} $d_n$"
+    except (OSError, KeyError, ValueError, ImportError):
+        return "first slip (slip criterion)"
+
+
+def with_slip(rows):
+    """The rows with a slip column (NaN where the file had none)."""
+    if rows.size == 0 or SLIP in rows.dtype.names:
+        return rows
+    return np.rec.fromarrays([rows[c] for c in rows.dtype.names] + [np.full(rows.size, np.nan)],
+                             names=list(rows.dtype.names) + [SLIP])
 
 
 def sweep_rows(path):
@@ -38,20 +62,21 @@ def sweep_rows(path):
     done = [r for r in rows if r["status"] == "done"]
     if not done:
         return np.zeros(0), False
-    columns = [np.array([float(r[c]) for r in done]) for c in COLUMNS]
-    return np.rec.fromarrays(columns, names=COLUMNS), len(done) == len(rows)
+    names = COLUMNS + [SLIP]
+    columns = [np.array([number(r.get(c)) for r in done]) for c in names]
+    return np.rec.fromarrays(columns, names=names), len(done) == len(rows)
 
 
 def repeat_rows(run):
     """All repeats as a record array, and whether the sweep has finished (critical_angle.csv written)."""
     path = os.path.join(run, "critical_angle.csv")
     if os.path.isfile(path):
-        return read_csv(path), True
+        return with_slip(read_csv(path)), True
     if os.path.isfile(os.path.join(run, "sweep.csv")):
         return sweep_rows(os.path.join(run, "sweep.csv"))
     parts = [read_csv(p) for p in sorted(glob.glob(os.path.join(run, "repeats", "*.csv")))
              if not p.endswith(".holds.csv")]
-    parts = [p for p in parts if p.size]
+    parts = [with_slip(p)[COLUMNS + [SLIP]] for p in parts if p.size]
     return (np.concatenate(parts) if parts else np.zeros(0)), False
 
 
@@ -85,14 +110,18 @@ def main():
         sel = rows[(rows["r2_over_r1"] == ratio) & (rows["gamma2_rad"] == gamma)]
         failed = sel["failed"] == 1
         unfailed += int((~failed).sum())
-        crit, repose = sel["critical_angle_deg"][failed], sel["repose_angle_deg"]
-        entry = (float(sel["corey"][0]), stats(crit), stats(repose), crit, repose, float(sel["gamma2_over_pi"][0]))
+        crit, repose, slip = sel["critical_angle_deg"][failed], sel["repose_angle_deg"], sel[SLIP]
+        entry = (float(sel["corey"][0]), stats(crit), stats(repose), crit, repose, float(sel["gamma2_over_pi"][0]),
+                 stats(slip))
         if gamma == 0.0:
             spheres = entry
         else:
             series.setdefault(ratio, []).append(entry)
 
     dodge = 0.004  # repose symbols sit this far right of the critical ones (the axis is inverted) not to hide them
+    # The slip angles are drawn only where they differ from the critical angles (a looser failure criterion).
+    differs = rows[SLIP] != rows["critical_angle_deg"]
+    show_slip = bool(np.any(np.isfinite(rows[SLIP]) & differs))
 
     def count(ns):
         return f"n = {ns[0]}" if min(ns) == max(ns) else f"n = {min(ns)}–{max(ns)}"
@@ -111,6 +140,11 @@ def main():
             ax.errorbar([o[0] for o in rp], [o[1][0] for o in rp], yerr=[o[1][1] for o in rp],
                         fmt=marker + ("--" if joined else ""), color=colour, mfc="white", ms=5, capsize=2, lw=0.8,
                         label=f"{label}: angle of repose ({count([o[1][2] for o in rp])})", zorder=3)
+        sp = [(xi + dodge, p[6]) for xi, p in zip(x, points) if p[6][0] is not None]
+        if show_slip and sp:
+            ax.errorbar([o[0] for o in sp], [o[1][0] for o in sp], yerr=[o[1][1] for o in sp],
+                        fmt="x" + (":" if joined else ""), color=colour, ms=5, capsize=2, lw=0.8,
+                        label=f"{label}: {slip_label(run)} ({count([o[1][2] for o in sp])})", zorder=3)
 
     for i, (ratio, pts) in enumerate(sorted(series.items())):
         pts.sort()

@@ -1,6 +1,8 @@
-"""The labels of tools/plot_critical_angle.py's gamma2 axis: reduced fractions of pi."""
+"""The labels of tools/plot_critical_angle.py's gamma2 axis: reduced fractions of pi; sweep tables with and
+without the slip column."""
 import os
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "tools"))
@@ -15,6 +17,29 @@ class Gamma2Labels(unittest.TestCase):
     def test_other_shapes_keep_their_own_fraction(self):
         self.assertEqual(pca.pi_fraction(2 / 3), "2π/3")
         self.assertEqual(pca.pi_fraction(1 / 3), "π/3")
+
+
+class SlipColumn(unittest.TestCase):
+    HEADER = "case,status,r2_over_r1,gamma2_rad,gamma2_over_pi,critical_angle_deg,repose_angle_deg,failed,corey"
+
+    def rows(self, header, lines):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "sweep.csv")
+            with open(path, "w") as f:
+                f.write(header + "\n" + "".join(line + "\n" for line in lines))
+            return pca.sweep_rows(path)
+
+    def test_a_sweep_written_before_the_slip_column_reads_as_no_slip_angles(self):
+        rows, finished = self.rows(self.HEADER, ["a,done,0.5,0,0,19.5,19.5,1,1", "b,pending,0.5,0,0,,,,"])
+        self.assertFalse(finished)
+        self.assertEqual(rows.size, 1)
+        self.assertEqual(rows["critical_angle_deg"][0], 19.5)
+        self.assertTrue(all(x != x for x in rows["slip_angle_deg"]))  # NaN
+
+    def test_slip_angles_are_read_where_present(self):
+        rows, finished = self.rows(self.HEADER + ",slip_angle_deg", ["a,done,0.5,0,0,25,20,1,1,16.5"])
+        self.assertTrue(finished)
+        self.assertEqual(rows["slip_angle_deg"][0], 16.5)
 
 
 if __name__ == "__main__":
