@@ -41,10 +41,17 @@ def slip_label(run):
     """What the slip angles are, from the run's resolved case where it has one (a sweep's cases may differ)."""
     try:
         import tomllib
-        with open(os.path.join(run, "case.resolved.toml"), "rb") as f:
-            return f"first slip > {tomllib.load(f)['critical_angle']['slip_displacement']:g} $d_n$"
+        found = [os.path.join(run, "case.resolved.toml")] + sorted(
+            glob.glob(os.path.join(run, "cases", "*", "case.resolved.toml")))
+        values = set()
+        for path in [p for p in found if os.path.isfile(p)]:
+            with open(path, "rb") as f:
+                values.add(tomllib.load(f)["critical_angle"]["slip_displacement"])
+        if len(values) == 1:
+            return f"first slip > {values.pop():g} $d_n$"
     except (OSError, KeyError, ValueError, ImportError):
-        return "first slip (slip criterion)"
+        pass
+    return "first slip (slip criterion)"
 
 
 def with_slip(rows):
