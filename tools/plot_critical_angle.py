@@ -37,23 +37,6 @@ def number(text):
     return float(text) if text not in ("", None) else float("nan")
 
 
-def slip_label(run):
-    """What the slip angles are, from the run's resolved case where it has one (a sweep's cases may differ)."""
-    try:
-        import tomllib
-        found = [os.path.join(run, "case.resolved.toml")] + sorted(
-            glob.glob(os.path.join(run, "cases", "*", "case.resolved.toml")))
-        values = set()
-        for path in [p for p in found if os.path.isfile(p)]:
-            with open(path, "rb") as f:
-                values.add(tomllib.load(f)["critical_angle"]["slip_displacement"])
-        if len(values) == 1:
-            return f"first slip > {values.pop():g} $d_n$"
-    except (OSError, KeyError, ValueError, ImportError):
-        pass
-    return "first slip (slip criterion)"
-
-
 def with_slip(rows):
     """The rows with a slip column (NaN where the file had none)."""
     if rows.size == 0 or SLIP in rows.dtype.names:
@@ -151,7 +134,7 @@ def main():
         if show_slip and sp:
             ax.errorbar([o[0] for o in sp], [o[1][0] for o in sp], yerr=[o[1][1] for o in sp],
                         fmt="x" + (":" if joined else ""), color=colour, ms=5, capsize=2, lw=0.8,
-                        label=f"{label}: {slip_label(run)} ({count([o[1][2] for o in sp])})", zorder=3)
+                        label=f"{label}: first slip, slip_angle_deg ({count([o[1][2] for o in sp])})", zorder=3)
 
     for i, (ratio, pts) in enumerate(sorted(series.items())):
         pts.sort()
