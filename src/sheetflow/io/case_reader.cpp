@@ -283,8 +283,7 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   a.start_deg = t.number("start_deg", a.start_deg);
   a.max_deg = t.number("max_deg", a.max_deg);
   a.failure_displacement = t.number("failure_displacement", a.failure_displacement);
-  const bool plain = a.coarse_step_deg == 0.0;
-  if (!plain)
+  if (!a.plain_protocol())
     t.forbid("slip_displacement", "applies only to the plain protocol (coarse_step_deg = 0): a bracketing run's "
                                   "holds depend on its criterion; remove it or set coarse_step_deg = 0");
   a.slip_displacement = t.number("slip_displacement", std::min(a.slip_displacement, a.failure_displacement));
@@ -295,7 +294,7 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   t.require(a.settle_s >= 0.0, "settle_s", "must be >= 0 (s)");
   t.require(a.step_deg > 0.0 && a.step_deg <= 10.0, "step_deg", "must be in (0, 10] degrees");
   t.require(a.hold_s > 0.0, "hold_s", "must be positive (s)");
-  t.require(a.coarse_step_deg == 0.0 || a.coarse_step_deg > a.step_deg, "coarse_step_deg",
+  t.require(a.plain_protocol() || a.coarse_step_deg > a.step_deg, "coarse_step_deg",
             "must be 0 (plain protocol) or larger than step_deg");
   t.require(a.start_deg >= 0.0 && a.start_deg < a.max_deg, "start_deg", "must be in [0, max_deg)");
   t.require(a.max_deg > 0.0 && a.max_deg < 90.0, "max_deg", "must be in (0, 90) degrees");
@@ -595,7 +594,7 @@ std::string write_case_toml(const CaseSpec& c) {
                                               {"rest_speed", a->rest_speed},
                                               {"end_hold_at_rest", a->end_hold_at_rest},
                                               {"min_hold_s", a->min_hold_s}});
-    if (a->coarse_step_deg == 0.0)
+    if (a->plain_protocol())
       root["critical_angle"].as_table()->insert("slip_displacement", a->slip_displacement);
   }
   std::ostringstream out;

@@ -136,6 +136,10 @@ struct CriticalAngleSpec {
   double rest_speed = 0.001;
   bool end_hold_at_rest = false;        // end each hold once the bed is at rest (not before min_hold_s)
   double min_hold_s = 0.1;
+
+  // Fine steps from start_deg, no bracketing: the only protocol whose holds before failure do not depend on
+  // the failure criterion (so the only one that can report the slip angle too).
+  bool plain_protocol() const { return coarse_step_deg == 0.0; }
 };
 
 // The sheet-flow experiment (SPEC §7): settle in still water, then wave periods, the first discarded.

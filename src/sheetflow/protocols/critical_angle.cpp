@@ -61,7 +61,7 @@ TiltSettings tilt_settings(const CriticalAngleSpec& a, double d_n) {
   s.repose_step_deg = a.repose_step_deg;
   // The bed has stopped when it moves no more than the stricter criterion allows (the failure criterion when
   // the two are equal, as by default).
-  if (a.coarse_step_deg == 0.0) s.repose_displacement_m = a.slip_displacement * d_n;
+  if (a.plain_protocol()) s.repose_displacement_m = a.slip_displacement * d_n;
   s.rest_speed_m_per_s = a.rest_speed * d_n;
   s.end_hold_at_rest = a.end_hold_at_rest;
   s.min_hold_s = a.min_hold_s;
@@ -166,7 +166,7 @@ CriticalAngleOutcome run_critical_angle_job(const CaseSpec& spec, const Critical
   }
   const TiltSettings settings = tilt_settings(a, out.d_n_m);
   const bool finished = TiltProtocol(settings, g).run(*sim, out.tilt, on_hold, tilt);
-  if (a.coarse_step_deg == 0.0)
+  if (a.plain_protocol())
     out.slip_deg = critical_deg_at_threshold(out.tilt, settings, a.slip_displacement * out.d_n_m);
   return done(finished);
 }
