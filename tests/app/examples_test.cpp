@@ -200,7 +200,7 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
   // Figure 3 fails a hold at 1 d_n and reports the 0.1 d_n slip angle beside it: both criteria in every case.
   EXPECT_EQ(base.critical_angle->failure_displacement, 1.0);
   EXPECT_EQ(base.critical_angle->slip_displacement, 0.1);
-  for (const auto& [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 50u)) {
+  for (const auto& [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 40u)) {
     ASSERT_EQ(c.critical_angle->gamma2_rad.size(), 1u);
     const bool sphere = c.critical_angle->gamma2_rad[0] == 0.0;
     // How many settings differ from figure 3's: hold time, failure criterion, hidden caps, rolling resistance.
@@ -209,26 +209,65 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
                         (c.critical_angle->slip_displacement != base.critical_angle->slip_displacement) +
                         (c.contact.hidden_cap_filter != base.contact.hidden_cap_filter) +
                         (c.material.contact.rolling_friction != base.material.contact.rolling_friction);
-    const bool reference = name.find("reference") != std::string::npos;
-    EXPECT_EQ(changed, reference ? 0 : 1) << name;
-    EXPECT_EQ(sphere, name.find("spheres") != std::string::npos || name.rfind("rolling", 0) == 0) << name;
+    EXPECT_EQ(changed, 1) << name << ": the references are the figure-3 sweep's cases";
+    EXPECT_EQ(sphere, name.rfind("rolling", 0) == 0) << name;
   }
 }
 
 TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
   const CaseSpec base = figure3_case();
   ASSERT_EQ(base.grains[0].placement, Placement::random);
-  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 50u)) {
+  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
     const bool rough = c.fixed_layer.ball_diameter_m > 0.0, row = c.fixed_row.ball_diameter_m > 0.0;
     const bool deep = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == base.domain.length_x_m;
     const bool wide = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == 2 * base.domain.length_x_m;
     const bool lattice = c.grains[0].placement == Placement::lattice;
     EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << name;
-    EXPECT_EQ(rough + deep + wide + lattice, name.find("reference") != std::string::npos ? 0 : 1) << name;
+    EXPECT_EQ(rough + deep + wide + lattice, 1) << name << ": the references are the figure-3 sweep's cases";
     EXPECT_EQ(lattice, name.find("lattice") != std::string::npos) << name;
     EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
     EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << name;
   }
+}
+
+// The two sweeps measure each setting against the figure-3 bed of the same shape and seed, which the figure-3
+// sweep runs: with its one setting put back, every case is a figure-3 sweep case but for its title and folder.
+TEST(Examples, TheSetupAndSensitivitySweepsCompareWithTheFigure3SweepsCases) {
+  const CaseSpec base = figure3_case();
+  const SweepPlan f3 = example_sweep("figure3.sweep.toml");
+  const auto figure3_twin = [&](const CaseSpec& c) -> const SweepCase* {
+    for (const SweepCase& k : f3.cases) {
+      const CaseSpec f = read_case_text(k.case_toml, k.name);
+      if (f.seed == c.seed && f.critical_angle->gamma2_rad == c.critical_angle->gamma2_rad) return &k;
+    }
+    return nullptr;
+  };
+  const auto expect_twin = [&](CaseSpec c, const std::string& name) {
+    const SweepCase* twin = figure3_twin(c);
+    ASSERT_NE(twin, nullptr) << name << ": no figure-3 case of its shape and seed";
+    const CaseSpec f = read_case_text(twin->case_toml, twin->name);
+    c.title = f.title;
+    c.output.directory = f.output.directory;
+    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against " << twin->name;
+  };
+  std::size_t compared = 0;
+  for (auto [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 40u)) {
+    c.critical_angle->hold_s = base.critical_angle->hold_s;
+    c.critical_angle->min_hold_s = base.critical_angle->min_hold_s;
+    c.contact.hidden_cap_filter = base.contact.hidden_cap_filter;
+    c.material.contact.rolling_friction = base.material.contact.rolling_friction;
+    expect_twin(c, name);
+    ++compared;
+  }
+  for (auto [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
+    if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
+    c.grains[0].placement = base.grains[0].placement;
+    c.grains[0].count = base.grains[0].count;
+    c.domain.length_x_m = base.domain.length_x_m;
+    expect_twin(c, name);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 70u);
 }
 
 TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {
