@@ -6,7 +6,9 @@ composites, normalised by the composites' horizontal-bed value, with the energet
 (Bailard & Inman 1981; paper eq. 4.1). figure5: the phase-averaged transport rate q over the first half
 cycle on the horizontal bed, both shapes. Each figure has its table (CSV) beside it. empirical.csv: the
 half-cycle transport and peak rate of the quasi-steady formulas of Ribberink (1998) and Nielsen (1992) for the
-flat-bed runs' wave and grains (tools/empirical_transport.py), against the runs; drawn in figure 5.
+flat-bed runs' wave and grains (tools/empirical_transport.py), against the runs; drawn in figure 5. runs.csv: one
+row per run: its scored half cycles' Q, the phase-averaged first-half peak rate, and over the scored periods the
+top slab's extremes against U, the thickest sheet layer and the bed surface's range (docs/OUTPUTS.md).
 
 Reads each run's summary.json, flux.csv and cycles.csv (docs/PLOTS.md). Prints "plot: PATH" per figure.
 --partial: an unfinished run (no summary.json) enters with the scored half cycles of its cycles.csv.partial so
@@ -157,22 +159,78 @@ def figure4(runs, out):
                              "figure 4)")
 
 
+def scored_flux(run):
+    """flux.csv of a run, the numbers of its scored periods (from cycles.csv: a period's first half counts once it
+    is in the table), and which rows of flux.csv fall in those periods."""
+    flux = read_csv(text_columns=True, path=result_path(run, "flux.csv"))
+    cycles = read_csv(text_columns=True, path=result_path(run, "cycles.csv"))
+    periods = sorted({int(c["period"]) for c in cycles if int(c["scored"]) == 1 and c["part"] == "first_half"})
+    rows = np.isin(np.floor(flux["phase"]), periods) if periods else np.zeros(len(flux["phase"]), bool)
+    return flux, periods, rows
+
+
+def first_half_curves(flux, periods, grid):
+    """q and U over the first half cycle of each scored period, interpolated to the phases `grid` (0-0.5)."""
+    per, free_stream = [], None
+    for p in periods:
+        m = (flux["phase"] >= p) & (flux["phase"] < p + 0.5)
+        if m.sum() > 2:
+            per.append(np.interp(grid, flux["phase"][m] - p, flux["transport_rate_m2_per_s"][m]))
+            if free_stream is None:
+                free_stream = np.interp(grid, flux["phase"][m] - p, flux["free_stream_m_per_s"][m])
+    return per, free_stream
+
+
+def half_cycle_grid(bins):
+    return (np.arange(bins) + 0.5) / bins * 0.5
+
+
+def run_table(runs, out, bins=50):
+    """runs.csv: one row per run."""
+    flat = [s["first_half"]["mean_transport_m2"] for s in runs if s["shape"] == "composites" and s["bed_slope"] == 0.0]
+    ref = flat[0] if flat else float("nan")
+    grid = half_cycle_grid(bins)
+    columns = ["shape", "bed_slope", "finished", "scored_periods"]
+    for part in ("first_half", "second_half", "period"):
+        columns += [f"{part}_mean_transport_m2", f"{part}_sd_transport_m2", f"{part}_n"]
+    columns += ["first_half_over_composite_flat_bed", "phase_averaged_first_half_peak_m2_per_s",
+                "phase_of_peak", "top_slab_max_m_per_s", "top_slab_min_m_per_s", "top_slab_max_over_amplitude",
+                "top_slab_min_over_amplitude", "sheet_thickness_max_m", "bed_surface_min_m", "bed_surface_max_m",
+                "steps", "wall_seconds_last_invocation", "run"]
+    with open(os.path.join(out, "runs.csv"), "w") as f:
+        f.write(",".join(columns) + "\n")
+        for s in sorted(runs, key=lambda s: (s["shape"], s["bed_slope"])):
+            flux, periods, m = scored_flux(s["run"])
+            per, _ = first_half_curves(flux, periods, grid)
+            mean = np.mean(per, axis=0) if per else None
+            cells = [s["shape"], s["bed_slope"], int(s["finished"]), len(periods)]
+            for part in ("first_half", "second_half", "period"):
+                h = s[part]
+                cells += [h["mean_transport_m2"], h["sd_transport_m2"] if h["sd_transport_m2"] is not None else "nan",
+                          h["n"]]
+            cells.append(s["first_half"]["mean_transport_m2"] / ref)
+            cells += [mean.max(), grid[np.argmax(mean)]] if mean is not None else ["nan", "nan"]
+            if m.any():
+                top, u = flux["top_slab_velocity_m_per_s"][m], s["amplitude_m_per_s"]
+                cells += [top.max(), top.min(), top.max() / u, -top.min() / u, flux["sheet_thickness_m"][m].max(),
+                          flux["bed_surface_m"][m].min(), flux["bed_surface_m"][m].max()]
+            else:
+                cells += ["nan"] * 7
+            cells += [s.get("steps", ""), s.get("wall_seconds", ""), s["run"]]
+            f.write(",".join(str(c) for c in cells) + "\n")
+    return os.path.join(out, "runs.csv")
+
+
 def figure5(runs, out, bins=50, formulas=()):
-    grid = (np.arange(bins) + 0.5) / bins * 0.5
+    grid = half_cycle_grid(bins)
     curves, spread, free_stream = {}, {}, None
     for s in runs:
         if s["bed_slope"] != 0.0:
             continue
-        flux = read_csv(text_columns=True, path=result_path(s["run"], "flux.csv"))
-        cycles = read_csv(text_columns=True, path=result_path(s["run"], "cycles.csv"))
-        periods = sorted({int(c["period"]) for c in cycles if int(c["scored"]) == 1 and c["part"] == "period"})
-        per = []
-        for p in periods:
-            m = (flux["phase"] >= p) & (flux["phase"] < p + 0.5)
-            if m.sum() > 2:
-                per.append(np.interp(grid, flux["phase"][m] - p, flux["transport_rate_m2_per_s"][m]))
-                if free_stream is None:
-                    free_stream = np.interp(grid, flux["phase"][m] - p, flux["free_stream_m_per_s"][m])
+        flux, periods, _ = scored_flux(s["run"])
+        per, u = first_half_curves(flux, periods, grid)
+        if free_stream is None:
+            free_stream = u
         if per:
             curves[s["shape"]] = np.mean(per, axis=0)
             spread[s["shape"]] = per
@@ -239,6 +297,7 @@ def main():
     formulas = empirical(runs, out)
     for figure in (figure4(runs, out), figure5(runs, out, formulas=formulas)):
         print("plot:", figure)
+    print("table:", run_table(runs, out))
     if formulas:
         print("table:", os.path.join(out, "empirical.csv"))
 

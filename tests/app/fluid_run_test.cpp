@@ -2,6 +2,8 @@
 // the fluid outputs beside the usual ones.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -113,8 +115,33 @@ TEST(SheetFlowCommand, WritesFluxCyclesProfilesAndASummaryThatTheReportTurnsInto
   EXPECT_EQ(rows_of(read_text(out / "profiles.csv")).size(), 4u * 20u);  // 4 phases of the one scored period
   const RunResult rep = sheetflow_in(tmp.path(), "report -o report flat steep");
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
-  for (const char* f : {"figure4.png", "figure4.csv", "figure5.png", "figure5.csv", "empirical.csv"})
+  for (const char* f : {"figure4.png", "figure4.csv", "figure5.png", "figure5.csv", "empirical.csv", "runs.csv"})
     EXPECT_TRUE(fs::is_regular_file(tmp.path() / "report" / f)) << f;
+  // runs.csv: a row per run, sorted by slope; the flat run's numbers against its own files.
+  const auto runs = text_rows_of(read_text(tmp.path() / "report" / "runs.csv"));
+  ASSERT_EQ(runs.size(), 2u);
+  ASSERT_EQ(runs[0].size(), 26u);
+  EXPECT_EQ(std::stod(runs[0][1]), 0.0);
+  EXPECT_EQ(std::stod(runs[1][1]), 0.1);
+  EXPECT_EQ(runs[0][3], "1") << "one scored period";
+  const std::string summary = read_text(out / "summary.json");
+  const std::size_t first_half = summary.find("\"mean_transport_m2\": ", summary.find("\"first_half\""));
+  ASSERT_NE(first_half, std::string::npos) << summary;
+  EXPECT_EQ(std::stod(runs[0][4]), std::stod(summary.substr(first_half + 21)));
+  // Top slab, sheet layer and bed surface over the scored period (phase 1 to 2) of flux.csv.
+  double top_max = -1e300, top_min = 1e300, sheet_max = 0.0;
+  for (const auto& row : rows_of(read_text(out / "flux.csv"))) {
+    if (row[1] < 1.0 || row[1] >= 2.0) continue;
+    top_max = std::max(top_max, row[8]);
+    top_min = std::min(top_min, row[8]);
+    sheet_max = std::max(sheet_max, row[7]);
+  }
+  EXPECT_NEAR(std::stod(runs[0][16]), top_max, 1e-9 * std::abs(top_max));
+  EXPECT_NEAR(std::stod(runs[0][17]), top_min, 1e-9 * std::abs(top_min));
+  EXPECT_NEAR(std::stod(runs[0][18]), top_max / 0.8, 1e-9);  // U = 0.8 m/s
+  EXPECT_NEAR(std::stod(runs[0][20]), sheet_max, 1e-12);
+  EXPECT_GT(top_max, 0.0);
+  EXPECT_LT(top_min, 0.0) << "the top slab follows the wave both ways";
   // Three formula rows (Ribberink with two roughnesses, Nielsen), each with the flat run's ratio to it.
   const auto formulas = text_rows_of(read_text(tmp.path() / "report" / "empirical.csv"));
   for (const auto& cells : formulas) {

@@ -63,8 +63,8 @@ void add_report_command(CLI::App& cli) {
       ->required()
       ->check(CLI::ExistingDirectory);
   CLI::Option* output = sub->add_option("-o,--output", args->output,
-                                        "Folder for figure4.png, figure4.csv, figure5.png, figure5.csv and empirical.csv (default for "
-                                        "one sweep folder: that folder)");
+                                        "Folder for figure4.png, figure4.csv, figure5.png, figure5.csv, runs.csv and empirical.csv "
+                                        "(default for one sweep folder: that folder)");
   sub->add_flag("--partial", args->partial,
                "Include unfinished runs with the scored half cycles they have so far (open markers in figure4.png, "
                "finished = 0 in figure4.csv)");
@@ -77,7 +77,9 @@ void add_report_command(CLI::App& cli) {
     if (args->partial) a.push_back("--partial");
     a.insert(a.end(), runs.begin(), runs.end());
     if (!run_plot_script("king_report.py", a)) throw CLI::RuntimeError(1);
-    std::cout << "results: " << args->output << "/ (figure4.png, figure4.csv, figure5.png, figure5.csv; empirical.csv when a flat-bed run is among them)\n";
+    std::cout << "results: " << args->output
+              << "/ (figure4.png, figure4.csv, figure5.png, figure5.csv, runs.csv: a row per run; empirical.csv when a "
+                 "flat-bed run is among them)\n";
   });
 }
 
