@@ -35,6 +35,12 @@ void expect_same_spec(const CaseSpec& a, const CaseSpec& b) {
   EXPECT_EQ(a.material.contact.restitution, b.material.contact.restitution);
   EXPECT_EQ(a.material.contact.friction, b.material.contact.friction);
   EXPECT_EQ(a.material.contact.tangential_damping_ratio, b.material.contact.tangential_damping_ratio);
+  EXPECT_EQ(a.material.law, b.material.law);
+  EXPECT_EQ(a.material.hertz.youngs_modulus, b.material.hertz.youngs_modulus);
+  EXPECT_EQ(a.material.hertz.poisson_ratio, b.material.hertz.poisson_ratio);
+  EXPECT_EQ(a.material.hertz.impact_speed, b.material.hertz.impact_speed);
+  EXPECT_EQ(a.material.hertz.restitution, b.material.hertz.restitution);
+  EXPECT_EQ(a.material.hertz.friction, b.material.hertz.friction);
   EXPECT_EQ(a.contact.hidden_cap_filter, b.contact.hidden_cap_filter);
   ASSERT_EQ(a.walls.size(), b.walls.size());
   for (std::size_t i = 0; i < a.walls.size(); ++i) {
@@ -146,6 +152,24 @@ TEST(CaseReader, EveryKeyOfTheDefaultCaseParses) {
 TEST(CaseReader, ResolvedDefaultCaseReadsBackAsTheSameSpec) {
   const CaseSpec c = read_case_text(app::kDefaultCaseToml, "<built-in default case>");
   expect_same_spec(c, round_trip(c));
+}
+
+TEST(CaseReader, AHertzMindlinCaseReadsItsModulusAndImpactSpeedAndReadsBackAsTheSameSpec) {
+  const CaseSpec c = read_case_text(
+      "[contact]\nlaw = \"hertz_mindlin\"\n[material]\nyoungs_modulus_Pa = 2e8\npoisson_ratio = 0.25\n"
+      "impact_speed_m_per_s = 0.4\nrestitution = 0.7\nfriction = 0.4\n[[grains]]\ncount = 5\ndiameter_m = 0.001\n",
+      "case.toml");
+  EXPECT_EQ(c.material.law, ContactLawKind::hertz_mindlin);
+  EXPECT_EQ(c.material.hertz.youngs_modulus, 2e8);
+  EXPECT_EQ(c.material.hertz.poisson_ratio, 0.25);
+  EXPECT_EQ(c.material.hertz.impact_speed, 0.4);
+  EXPECT_EQ(c.material.hertz.restitution, 0.7);  // e and mu are the shared keys'
+  EXPECT_EQ(c.material.hertz.friction, 0.4);
+  expect_same_spec(c, round_trip(c));
+  const std::string once = write_case_toml(c);
+  EXPECT_NE(once.find("law = 'hertz_mindlin'"), std::string::npos) << once;
+  EXPECT_EQ(once.find("normal_stiffness"), std::string::npos) << "the linear law's keys stay out: " << once;
+  EXPECT_EQ(write_case_toml(read_case_text(once, "<resolved case>")), once);
 }
 
 TEST(CaseReader, ResolvedCaseIsAFixedPoint) {

@@ -185,12 +185,41 @@ TEST(ErrorCatalogue, MaterialValuesOutOfRangeAreRefusedWithTheirRange) {
   });
 }
 
+// ### The Hertz-Mindlin law's [material] keys
+
+TEST(ErrorCatalogue, EachLawsMaterialKeysAreRefusedWithTheOtherLawAndOutOfRange) {
+  const std::string hertz = "[contact]\nlaw = \"hertz_mindlin\"\n[material]\n";  // lines 4-6; the key at 7
+  const std::string linear_only =
+      "applies to contact.law = \"linear_spring_dashpot\"; the Hertz law's stiffness comes from youngs_modulus_Pa "
+      "and poisson_ratio";
+  expect_rows({
+      {grains_then(hertz + "normal_stiffness_N_per_m = 9000\n"),
+       "case.toml:7: `material.normal_stiffness_N_per_m`: " + linear_only},
+      {grains_then(hertz + "tangential_damping_ratio = 0.5\n"),
+       "case.toml:7: `material.tangential_damping_ratio`: " + linear_only},
+      {grains_then(hertz + "rolling_friction = 0.1\n"),
+       "case.toml:7: `material.rolling_friction`: is not available with contact.law = \"hertz_mindlin\" (rolling "
+       "resistance is a sensitivity of the linear law); remove it or use the linear law"},
+      {grains_then("[material]\nyoungs_modulus_Pa = 1e8\n"),
+       "case.toml:5: `material.youngs_modulus_Pa`: applies to contact.law = \"hertz_mindlin\"; set it there, or "
+       "remove it"},
+      {grains_then(hertz + "youngs_modulus_Pa = 0\n"),
+       "case.toml:7: `material.youngs_modulus_Pa`: must be positive (Pa; quartz 7e10, DEM runs often 1e7-1e9)"},
+      {grains_then(hertz + "poisson_ratio = 0.5\n"), "case.toml:7: `material.poisson_ratio`: must be in [0, 0.5)"},
+      {grains_then(hertz + "impact_speed_m_per_s = 0\n"),
+       "case.toml:7: `material.impact_speed_m_per_s`: must be in (0, 100] m/s: the fastest normal impact the time "
+       "step must resolve"},
+      {grains_then(hertz + "restitution = 0.05\n"),
+       "case.toml:7: `material.restitution`: must be in (0.1, 1] for the Hertz law"},
+  });
+}
+
 // ### [contact], [[walls]], [fixed_layer], [fixed_row], [[fixed_balls]]
 
 TEST(ErrorCatalogue, ContactWallAndFixedBaseValuesThatAreMissingOrOutOfRangeAreRefused) {
   expect_rows({
       {grains_then("[contact]\nlaw = \"hertz\"\n"),
-       "case.toml:5: `contact.law`: \"hertz\" is not one of \"linear_spring_dashpot\""},
+       "case.toml:5: `contact.law`: \"hertz\" is not one of \"linear_spring_dashpot\", \"hertz_mindlin\""},
       {grains_then("[[walls]]\nnormal = [0, 0, 0]\n"),
        "case.toml:5: `walls[0].normal`: must be a non-zero vector (it is normalised)"},
       {grains_then("[fixed_layer]\nz_m = 0.001\n"),

@@ -195,16 +195,16 @@ TEST(ErrorCatalogue, AnUnsoundStateStopsTheRunNamingTheBodyTheStepAndWhatToChang
   EXPECT_EQ(find_unsound_state(s).value_or("<sound>"),
             "body 1 has a non-finite velocity" + at +
                 "the time step is probably too large for the stiffness, or bodies started overlapping. Raise "
-                "time.steps_per_contact or lower material.normal_stiffness_N_per_m.");
+                "time.steps_per_contact or lower material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz law).");
   EXPECT_EQ(find_unsound_state(pair(-0.00025)).value_or("<sound>"),
             "a contact overlaps by 0.25 of a diameter" + at +
                 "more than 0.2: the contacts are too soft for the impacts, or the time step too long. Raise "
-                "material.normal_stiffness_N_per_m or time.steps_per_contact.");
+                "material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz law) or time.steps_per_contact.");
   Simulation below = pair(1e-5);
   below.world().bodies.position[1].z = -0.0002;
   EXPECT_EQ(find_unsound_state(below).value_or("<sound>"),
             "body 1 is below the floor (z = -0.0002 m)" + at +
-                "it went through the base: raise material.normal_stiffness_N_per_m or time.steps_per_contact.");
+                "it went through the base: raise material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz law) or time.steps_per_contact.");
   Simulation above = pair(1e-5);
   above.world().bodies.position[1].z = 0.012;
   EXPECT_EQ(find_unsound_state(above).value_or("<sound>"),
@@ -215,7 +215,7 @@ TEST(ErrorCatalogue, AnUnsoundStateStopsTheRunNamingTheBodyTheStepAndWhatToChang
   EXPECT_EQ(find_unsound_state(fast).value_or("<sound>"),
             "body 0 moves at 150 m/s" + at +
                 "faster than 100 m/s: the energy is blowing up. Raise time.steps_per_contact or lower "
-                "material.normal_stiffness_N_per_m.");
+                "material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz law).");
 }
 
 }  // namespace

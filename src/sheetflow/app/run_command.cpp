@@ -35,6 +35,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The Hertz law's contact duration depends on the impact speed it was taken at: said in the header.
+std::string hertz_text(const MaterialSpec& m) {
+  if (m.law != ContactLawKind::hertz_mindlin) return "";
+  std::ostringstream t;
+  t << ", Hertz-Mindlin at a normal impact of " << m.hertz.impact_speed << " m/s";
+  return t.str();
+}
+
 
 std::string summary_json(const CaseSpec& spec, const Simulation& sim, const EngineSetup& setup,
                          const TimedRunResult& r, std::size_t mobile, std::size_t fixed) {
@@ -118,10 +126,10 @@ int run(const RunOptions& a) {
   } else if (!a.quiet) {
     std::fprintf(stderr,
                  "%s\n  %zu mobile bodies, %zu fixed, %zu balls; dt = %.4g s = t_c/%.1f (contact duration t_c = %.4g s "
-                 "of the lightest pair, m* = %.4g kg); %.4g s to simulate; %s\n",
+                 "of the lightest pair, m* = %.4g kg%s); %.4g s to simulate; %s\n",
                  spec.title.c_str(), mobile, fixed, sim->world().balls.size(), setup.time_step.dt,
                  setup.time_step.steps_per_contact(), setup.time_step.contact_duration, setup.lightest_pair_mass_kg,
-                 spec.time.duration_s, threads_text(sim->options().threads).c_str());
+                 hertz_text(spec.material).c_str(), spec.time.duration_s, threads_text(sim->options().threads).c_str());
   }
   std::optional<RunPosition> resume;
   if (fs::exists(checkpoint)) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sheetflow/contact/laws/hertz_mindlin.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
 #include "sheetflow/contact/pair_batch.hpp"
@@ -143,6 +144,9 @@ extern template void accumulate_pairs<false, LinearSpringDashpot>(World&, Neighb
 extern template void accumulate_pairs<true, LinearSpringDashpot>(World&, NeighbourList&, const LinearSpringDashpot&,
                                                                 const ContactOptions&, double, std::size_t,
                                                                 std::size_t, Vec3*, Vec3*, ContactStats&);
+extern template void accumulate_pairs<false, HertzMindlin>(World&, NeighbourList&, const HertzMindlin&,
+                                                          const ContactOptions&, double, std::size_t, std::size_t,
+                                                          Vec3*, Vec3*, ContactStats&);
 
 // The contacts of balls [ball_begin, ball_end) with every wall, added into force[] and torque[]. Only the
 // list's wall candidates are visited: the other balls cannot touch a wall before the next rebuild, and their
@@ -179,7 +183,7 @@ void accumulate_walls(World& w, const NeighbourList& list, WallHistory& wall_his
         continue;
       }
       const Vec3 vc = bodies.velocity[bi] + cross(bodies.angular_velocity[bi], arm);
-      const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt);
+      const Vec3 f = law.force(overlap, n, vc, 1.0 / bodies.inv_mass[bi], wall_springs[i], dt, ri);
       force[bi] += f;
       torque[bi] += cross(arm, f);
       if constexpr (Rolling)

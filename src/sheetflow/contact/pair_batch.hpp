@@ -121,7 +121,7 @@ void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
                     (Vec3{b.vjx[k], b.vjy[k], b.vjz[k]} + cross(wj, arm_j));
     const double m_eff = 1.0 / (b.imi[k] + b.imj[k]);
     Vec3 spring{b.sx[k], b.sy[k], b.sz[k]};
-    const Vec3 f = select(visible, law.force(overlap, n, vc, m_eff, spring, dt), Vec3{});
+    const Vec3 f = select(visible, law.force(overlap, n, vc, m_eff, spring, dt, ri * rj / (ri + rj)), Vec3{});
     spring = select(visible, spring, Vec3{});
     b.sx[k] = spring.x, b.sy[k] = spring.y, b.sz[k] = spring.z;
     const Vec3 ti = cross(arm_i, f), tj = cross(arm_j, f);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 #include "sheetflow/dynamics/gravity.hpp"
 #include "sheetflow/dynamics/rigid_body_integrator.hpp"
@@ -35,9 +36,11 @@ void Simulation::compute_forces(double step_dt, double t) {
   if (has_balls())
     stats_ = std::visit(
       [&](const auto& law) {
-        if (rolling_)
-          return add_contact_forces<true>(world_, list_, wall_history_, law, options_.contact, step_dt,
-                                          &contact_scratch_, options_.threads, &body_split_);
+        // Rolling resistance only with the linear law (the case reader refuses it with the Hertz law).
+        if constexpr (std::is_same_v<std::decay_t<decltype(law)>, LinearSpringDashpot>)
+          if (rolling_)
+            return add_contact_forces<true>(world_, list_, wall_history_, law, options_.contact, step_dt,
+                                            &contact_scratch_, options_.threads, &body_split_);
         return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt, &contact_scratch_,
                                   options_.threads, &body_split_);
       },

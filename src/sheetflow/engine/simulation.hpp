@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "sheetflow/contact/contact_forces.hpp"
+#include "sheetflow/contact/laws/hertz_mindlin.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
 #include "sheetflow/parallel/body_split.hpp"
@@ -15,7 +16,7 @@
 namespace sheetflow {
 
 // Contact laws selectable at run time; the step dispatches once per step, never per contact.
-using ContactLaw = std::variant<LinearSpringDashpot>;
+using ContactLaw = std::variant<LinearSpringDashpot, HertzMindlin>;
 
 struct EngineOptions {
   double dt = 0.0;               // s

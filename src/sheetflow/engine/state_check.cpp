@@ -17,7 +17,8 @@ std::optional<std::string> find_non_finite_state(const World& w) {
       std::ostringstream m;
       m << "body " << i << " has a non-finite " << what << " at step " << w.step << " (t = " << w.time
         << " s): the time step is probably too large for the stiffness, or bodies started overlapping. "
-        << "Raise time.steps_per_contact or lower material.normal_stiffness_N_per_m.";
+        << "Raise time.steps_per_contact or lower material.normal_stiffness_N_per_m (youngs_modulus_Pa with the "
+           "Hertz law).";
       return m.str();
     }
   }
@@ -46,7 +47,7 @@ std::optional<std::string> find_unsound_state(const Simulation& sim, const Sound
     std::ostringstream o;
     o << "a contact overlaps by " << overlap << " of a diameter" << when << "more than "
       << limits.max_overlap_over_d << ": the contacts are too soft for the impacts, or the time step too long. "
-      << "Raise material.normal_stiffness_N_per_m or time.steps_per_contact.";
+      << "Raise material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz law) or time.steps_per_contact.";
     return o.str();
   }
   const auto& b = w.bodies;
@@ -56,13 +57,15 @@ std::optional<std::string> find_unsound_state(const Simulation& sim, const Sound
     std::ostringstream o;
     if (z < w.box.lo.z) {
       o << "body " << i << " is below the floor (z = " << z << " m)" << when
-        << "it went through the base: raise material.normal_stiffness_N_per_m or time.steps_per_contact.";
+        << "it went through the base: raise material.normal_stiffness_N_per_m (youngs_modulus_Pa with the Hertz "
+           "law) or time.steps_per_contact.";
     } else if (z > w.box.hi.z) {
       o << "body " << i << " is above the top of the box (z = " << z << " m)" << when
         << "it was thrown out (energy growing?): check the forcing and raise time.steps_per_contact.";
     } else if (v > limits.max_speed_m_per_s) {
       o << "body " << i << " moves at " << v << " m/s" << when << "faster than " << limits.max_speed_m_per_s
-        << " m/s: the energy is blowing up. Raise time.steps_per_contact or lower material.normal_stiffness_N_per_m.";
+        << " m/s: the energy is blowing up. Raise time.steps_per_contact or lower material.normal_stiffness_N_per_m "
+           "(youngs_modulus_Pa with the Hertz law).";
     } else {
       continue;
     }

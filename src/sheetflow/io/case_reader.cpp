@@ -49,20 +49,49 @@ void read_domain(TomlTableReader& t, DomainSpec& d) {
 
 void read_material(TomlTableReader& t, MaterialSpec& m) {
   auto& c = m.contact;
+  const bool hertz = m.law == ContactLawKind::hertz_mindlin;
   m.density_kg_per_m3 = t.number("density_kg_per_m3", m.density_kg_per_m3);
-  c.normal_stiffness = t.number("normal_stiffness_N_per_m", c.normal_stiffness);
-  c.tangential_stiffness = t.number("tangential_stiffness_N_per_m", kDefaultTangentialToNormalStiffness * c.normal_stiffness);
+  if (hertz) {
+    const char* why = "applies to contact.law = \"linear_spring_dashpot\"; the Hertz law's stiffness comes from "
+                      "youngs_modulus_Pa and poisson_ratio";
+    for (const char* k : {"normal_stiffness_N_per_m", "tangential_stiffness_N_per_m", "tangential_damping_ratio"})
+      t.forbid(k, why);
+    t.forbid("rolling_friction", "is not available with contact.law = \"hertz_mindlin\" (rolling resistance is a "
+                                 "sensitivity of the linear law); remove it or use the linear law");
+    auto& h = m.hertz;
+    h.youngs_modulus = t.number("youngs_modulus_Pa", h.youngs_modulus);
+    h.poisson_ratio = t.number("poisson_ratio", h.poisson_ratio);
+    h.impact_speed = t.number("impact_speed_m_per_s", h.impact_speed);
+    t.require(h.youngs_modulus > 0.0, "youngs_modulus_Pa",
+              "must be positive (Pa; quartz 7e10, DEM runs often 1e7-1e9)");
+    t.require(h.poisson_ratio >= 0.0 && h.poisson_ratio < 0.5, "poisson_ratio", "must be in [0, 0.5)");
+    t.require(h.impact_speed > 0.0 && h.impact_speed <= 100.0, "impact_speed_m_per_s",
+              "must be in (0, 100] m/s: the fastest normal impact the time step must resolve");
+  } else {
+    const char* why = "applies to contact.law = \"hertz_mindlin\"; set it there, or remove it";
+    for (const char* k : {"youngs_modulus_Pa", "poisson_ratio", "impact_speed_m_per_s"}) t.forbid(k, why);
+    c.normal_stiffness = t.number("normal_stiffness_N_per_m", c.normal_stiffness);
+    c.tangential_stiffness =
+        t.number("tangential_stiffness_N_per_m", kDefaultTangentialToNormalStiffness * c.normal_stiffness);
+    c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
+    c.rolling_friction = t.number("rolling_friction", c.rolling_friction);
+  }
   c.restitution = t.number("restitution", c.restitution);
   c.friction = t.number("friction", c.friction);
-  c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
-  c.rolling_friction = t.number("rolling_friction", c.rolling_friction);
   t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
-  t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
-  t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m", "must be positive (N/m; default 2/7 of normal)");
-  // At e <= exp(-2) = 0.135 the repulsive contact is overdamped and has no contact duration (time_step.hpp).
-  t.require(c.restitution > std::exp(-2.0) && c.restitution <= 1.0, "restitution",
-            "must be in (0.135, 1]: at or below exp(-2) = 0.135 the normal contact is overdamped and has no contact "
-            "duration to derive the time step from");
+  if (!hertz) {
+    t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
+    t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m",
+              "must be positive (N/m; default 2/7 of normal)");
+  }
+  if (hertz) {
+    t.require(c.restitution > 0.1 && c.restitution <= 1.0, "restitution", "must be in (0.1, 1] for the Hertz law");
+  } else {
+    // At e <= exp(-2) = 0.135 the repulsive contact is overdamped and has no contact duration (time_step.hpp).
+    t.require(c.restitution > std::exp(-2.0) && c.restitution <= 1.0, "restitution",
+              "must be in (0.135, 1]: at or below exp(-2) = 0.135 the normal contact is overdamped and has no contact "
+              "duration to derive the time step from");
+  }
   t.require(c.friction >= 0.0 && c.friction <= 10.0, "friction", "must be in [0, 10]");
   t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
   t.require(c.rolling_friction >= 0.0 && c.rolling_friction <= 1.0, "rolling_friction",
@@ -330,13 +359,17 @@ CaseSpec read_case_text(const std::string& text, const std::string& source_name,
     c.seed = static_cast<std::uint64_t>(*s);
   }
   if (auto d = t.table("domain")) read_domain(*d, c.domain);
-  if (auto m = t.table("material")) read_material(*m, c.material);
-  else c.material.contact.tangential_stiffness = kDefaultTangentialToNormalStiffness * c.material.contact.normal_stiffness;
+  // The law first: it decides which material keys belong.
   if (auto k = t.table("contact")) {
-    k->choice("law", {"linear_spring_dashpot"});
+    if (k->choice("law", {"linear_spring_dashpot", "hertz_mindlin"}).value_or("") == "hertz_mindlin")
+      c.material.law = ContactLawKind::hertz_mindlin;
     c.contact.hidden_cap_filter = k->boolean("hidden_cap_filter").value_or(true);
     k->finish();
   }
+  if (auto m = t.table("material")) read_material(*m, c.material);
+  else c.material.contact.tangential_stiffness = kDefaultTangentialToNormalStiffness * c.material.contact.normal_stiffness;
+  c.material.hertz.restitution = c.material.contact.restitution;  // e and mu are read once, for either law
+  c.material.hertz.friction = c.material.contact.friction;
   // Without a `walls` key the bed rests on a floor at z = 0; `walls = []` means none.
   if (!root.contains("walls")) c.walls.push_back(WallSpec{});
   for (auto& w : t.array_of_tables("walls")) {
@@ -463,14 +496,26 @@ std::string write_case_toml(const CaseSpec& c) {
                                     {"gravity_m_per_s2", to_array(c.domain.gravity_m_per_s2)},
                                     {"bed_slope", c.domain.bed_slope}});
   const auto& k = c.material.contact;
-  root.insert("material", toml::table{{"density_kg_per_m3", c.material.density_kg_per_m3},
-                                      {"normal_stiffness_N_per_m", k.normal_stiffness},
-                                      {"tangential_stiffness_N_per_m", k.tangential_stiffness},
-                                      {"restitution", k.restitution},
-                                      {"friction", k.friction},
-                                      {"tangential_damping_ratio", k.tangential_damping_ratio},
-                                      {"rolling_friction", k.rolling_friction}});
-  root.insert("contact", toml::table{{"law", "linear_spring_dashpot"}, {"hidden_cap_filter", c.contact.hidden_cap_filter}});
+  const bool hertz = c.material.law == ContactLawKind::hertz_mindlin;
+  if (hertz) {
+    const auto& h = c.material.hertz;
+    root.insert("material", toml::table{{"density_kg_per_m3", c.material.density_kg_per_m3},
+                                        {"youngs_modulus_Pa", h.youngs_modulus},
+                                        {"poisson_ratio", h.poisson_ratio},
+                                        {"impact_speed_m_per_s", h.impact_speed},
+                                        {"restitution", k.restitution},
+                                        {"friction", k.friction}});
+  } else {
+    root.insert("material", toml::table{{"density_kg_per_m3", c.material.density_kg_per_m3},
+                                        {"normal_stiffness_N_per_m", k.normal_stiffness},
+                                        {"tangential_stiffness_N_per_m", k.tangential_stiffness},
+                                        {"restitution", k.restitution},
+                                        {"friction", k.friction},
+                                        {"tangential_damping_ratio", k.tangential_damping_ratio},
+                                        {"rolling_friction", k.rolling_friction}});
+  }
+  root.insert("contact", toml::table{{"law", hertz ? "hertz_mindlin" : "linear_spring_dashpot"},
+                                     {"hidden_cap_filter", c.contact.hidden_cap_filter}});
   toml::array walls;
   for (const auto& w : c.walls) walls.push_back(toml::table{{"point_m", to_array(w.point_m)}, {"normal", to_array(w.normal)}});
   root.insert("walls", walls);

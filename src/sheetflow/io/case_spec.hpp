@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sheetflow/contact/contact_forces.hpp"
+#include "sheetflow/contact/laws/hertz_mindlin.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/coupling/fluid_particle_forces.hpp"
 #include "sheetflow/fluid/fluid_column.hpp"
@@ -24,9 +25,14 @@ struct DomainSpec {
   double bed_slope = 0.0;
 };
 
+// The contact law ([contact] law): the paper's linear spring-dashpot, or Hertz-Mindlin.
+enum class ContactLawKind { linear_spring_dashpot, hertz_mindlin };
+
 struct MaterialSpec {
   double density_kg_per_m3 = 2650.0;
-  LinearSpringDashpotParams contact;  // k_n, k_t, e, mu, gamma_t/gamma_n
+  ContactLawKind law = ContactLawKind::linear_spring_dashpot;
+  LinearSpringDashpotParams contact;  // k_n, k_t, e, mu, gamma_t/gamma_n (e and mu serve both laws)
+  HertzMindlinParams hertz;           // E, nu, impact speed; its e and mu are contact's
 };
 
 enum class ShapeKind { sphere, composite };

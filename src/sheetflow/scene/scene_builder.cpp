@@ -350,7 +350,19 @@ EngineSetup engine_setup(const CaseSpec& spec, const World& w) {
   }
   s.lightest_pair_mass_kg = lightest_pair_reduced_mass(w.bodies);
   const auto& c = spec.material.contact;
-  const double tc = contact_duration(c.normal_stiffness, c.restitution, s.lightest_pair_mass_kg);
+  double tc = 0.0;
+  if (spec.material.law == ContactLawKind::hertz_mindlin) {
+    // The Hertz contact is shorter for lighter, smaller balls and faster impacts: the lightest body pair, two of
+    // the smallest balls (R* = r/2) and the case's impact speed.
+    double r_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < w.balls.size(); ++i)
+      if (!w.bodies.frozen(w.balls.body[i])) r_min = std::min(r_min, w.balls.radius[i]);
+    const HertzMindlin law(spec.material.hertz);
+    tc = hertz_contact_duration(law.damping_coefficient(), law.effective_modulus(), 0.5 * r_min,
+                                s.lightest_pair_mass_kg, spec.material.hertz.impact_speed);
+  } else {
+    tc = contact_duration(c.normal_stiffness, c.restitution, s.lightest_pair_mass_kg);
+  }
   s.time_step = choose_time_step(tc, spec.time.steps_per_contact, spec.time.dt_s);
   s.options.dt = s.time_step.dt;
   s.options.skin = spec.time.skin_fraction * mean_grain_diameter(w.bodies);
@@ -384,8 +396,10 @@ std::unique_ptr<Simulation> make_simulation(const CaseSpec& spec, World world, E
   if (setup_out) *setup_out = s;
   std::optional<FluidCoupling> fluid;
   if (spec.fluid) fluid.emplace(FluidColumn(spec.fluid->column), make_free_stream(spec.fluid->free_stream), spec.fluid->coupling);
-  return std::make_unique<Simulation>(std::move(world), ContactLaw{LinearSpringDashpot(spec.material.contact)},
-                                      s.options, std::move(fluid));
+  ContactLaw law = spec.material.law == ContactLawKind::hertz_mindlin
+                       ? ContactLaw{HertzMindlin(spec.material.hertz)}
+                       : ContactLaw{LinearSpringDashpot(spec.material.contact)};
+  return std::make_unique<Simulation>(std::move(world), std::move(law), s.options, std::move(fluid));
 }
 
 }  // namespace sheetflow

@@ -41,7 +41,9 @@ class LinearSpringDashpot {
   // Returns the force on a (N); b receives its negative. Written without branches (both sides of each
   // choice computed, one selected) so that a loop of it over a batch of contacts vectorizes (pair_batch.hpp);
   // the selected values are those of the plain if/else form.
-  Vec3 force(double overlap, const Vec3& n, const Vec3& vc, double m_eff, Vec3& spring, double dt) const {
+  // r_eff (the effective radius, which the Hertz law needs) is not used.
+  Vec3 force(double overlap, const Vec3& n, const Vec3& vc, double m_eff, Vec3& spring, double dt,
+             double /*r_eff*/ = 0.0) const {
     const double vn = dot(vc, n);  // > 0 while approaching
     const double gamma_n = two_beta_sqrt_kn_ * std::sqrt(m_eff);
     const double fn = std::max(0.0, kn_ * overlap + gamma_n * vn);
