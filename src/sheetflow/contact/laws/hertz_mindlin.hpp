@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sheetflow/contact/laws/coulomb_spring.hpp"
 #include "sheetflow/math/vec3.hpp"
 
 namespace sheetflow {
@@ -51,23 +52,8 @@ class HertzMindlin {
     const double fn = std::max(0.0, (2.0 / 3.0) * sn * overlap + eta_ * std::sqrt(sn * m_eff) * vn);
     const Vec3 vt = vc - vn * n;
 
-    // Keep the spring in the current tangent plane, with its length (the contact frame turns).
-    const double s_old2 = norm2(spring);
-    Vec3 s = spring - dot(spring, n) * n;
-    const double s_new2 = norm2(s);
-    const bool turned = s_new2 > 0.0;
-    const double stretch = std::sqrt(s_old2 / (turned ? s_new2 : 1.0));
-    s *= turned ? stretch : 1.0;
-    s += vt * dt;
-
     const double gamma_t = eta_ * std::sqrt(kt * m_eff);
-    Vec3 ft = -kt * s - gamma_t * vt;
-    const double ft2 = norm2(ft), cap = mu_ * fn;
-    // Sliding: the force sits on the Coulomb cone and the spring is set to match it.
-    const bool sliding = ft2 > cap * cap;
-    const double shrink = cap / std::sqrt(sliding ? ft2 : 1.0);
-    ft *= sliding ? shrink : 1.0;
-    spring = select(sliding, -(ft + gamma_t * vt) / (kt > 0.0 ? kt : 1.0), s);
+    const Vec3 ft = coulomb_capped_spring(spring, n, vt, kt, gamma_t, mu_ * fn, dt);
     return ft - fn * n;
   }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sheetflow/dynamics/time_step.hpp"
+#include "sheetflow/contact/laws/coulomb_spring.hpp"
 #include "sheetflow/math/vec3.hpp"
 
 namespace sheetflow {
@@ -49,23 +50,8 @@ class LinearSpringDashpot {
     const double fn = std::max(0.0, kn_ * overlap + gamma_n * vn);
     const Vec3 vt = vc - vn * n;
 
-    // Keep the spring in the current tangent plane, with its length (the contact frame turns).
-    const double s_old2 = norm2(spring);
-    Vec3 s = spring - dot(spring, n) * n;
-    const double s_new2 = norm2(s);
-    const bool turned = s_new2 > 0.0;
-    const double stretch = std::sqrt(s_old2 / (turned ? s_new2 : 1.0));
-    s *= turned ? stretch : 1.0;
-    s += vt * dt;
-
     const double gamma_t = gt_ratio_ * gamma_n;
-    Vec3 ft = -kt_ * s - gamma_t * vt;
-    const double ft2 = norm2(ft), cap = mu_ * fn;
-    // Sliding: the force sits on the Coulomb cone and the spring is set to match it.
-    const bool sliding = ft2 > cap * cap;
-    const double shrink = cap / std::sqrt(sliding ? ft2 : 1.0);
-    ft *= sliding ? shrink : 1.0;
-    spring = select(sliding, -(ft + gamma_t * vt) / kt_, s);
+    const Vec3 ft = coulomb_capped_spring(spring, n, vt, kt_, gamma_t, mu_ * fn, dt);
     return ft - fn * n;
   }
 
