@@ -21,10 +21,11 @@ struct Collision {
 // (or the overlap at zero), located by linear interpolation within the last step.
 Collision scaled_collision(double eta) {
   const double c = eta * std::sqrt(1.5);
-  const auto force = [c](double x, double v) {
+  const auto unclamped = [c](double x, double v) {
     const double xp = std::max(x, 0.0);
-    return std::max(0.0, xp * std::sqrt(xp) + c * std::sqrt(std::sqrt(xp)) * v);
+    return xp * std::sqrt(xp) + c * std::sqrt(std::sqrt(xp)) * v;
   };
+  const auto force = [&](double x, double v) { return std::max(0.0, unclamped(x, v)); };
   const double h = 5.0e-5;
   double x = 0.0, v = 1.0, t = 0.0;
   for (int step = 0; step < 10'000'000; ++step) {
@@ -36,9 +37,7 @@ Collision scaled_collision(double eta) {
     const double v1 = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     if (v1 < 0.0) {
       // Parting: the contact ends where the repulsive force (or the overlap) first reaches zero.
-      const double f0 = x * std::sqrt(std::max(x, 0.0)) + c * std::sqrt(std::sqrt(std::max(x, 0.0))) * v;
-      const double f1 = x1 * std::sqrt(std::max(x1, 0.0)) + c * std::sqrt(std::sqrt(std::max(x1, 0.0))) * v1;
-      const double g0 = std::min(f0, x), g1 = std::min(f1, x1);
+      const double g0 = std::min(unclamped(x, v), x), g1 = std::min(unclamped(x1, v1), x1);
       if (g1 <= 0.0) {
         const double s = g0 > 0.0 ? g0 / (g0 - g1) : 0.0;
         return {-(v + s * (v1 - v)), t + s * h};
