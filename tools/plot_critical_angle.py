@@ -85,6 +85,38 @@ def pi_fraction(gamma2_over_pi):
     num = "" if f.numerator == 1 else str(f.numerator)
     return f"{num}π" if f.denominator == 1 else f"{num}π/{f.denominator}"
 
+def paper_angle(ratio, gamma2_over_pi):
+    """The paper's angle for this shape (section 3a), or NaN: spheres 26, the beach-sand grain 32.9 deg."""
+    if gamma2_over_pi == 0.0:
+        return PAPER[0][1]
+    if ratio == 0.5 and abs(gamma2_over_pi - 0.625) < 1e-9:
+        return PAPER[1][1]
+    return float("nan")
+
+
+def write_table(run, rows):
+    """figure3.csv: per shape, the repeats behind each symbol of figure3.png: n, mean and sd of the critical,
+    repose and slip angles, with the paper's angle where it gives one. Returns its path."""
+    path = os.path.join(run, "figure3.csv")
+    shapes = sorted({(float(r["r2_over_r1"]), float(r["gamma2_rad"])) for r in rows})
+    with open(path + ".partial", "w") as f:
+        f.write("r2_over_r1,gamma2_over_pi,corey,repeats,failed,critical_mean_deg,critical_sd_deg,repose_mean_deg,"
+                "repose_sd_deg,repose_n,slip_mean_deg,slip_sd_deg,slip_n,paper_deg\n")
+        for ratio, gamma in shapes:
+            sel = rows[(rows["r2_over_r1"] == ratio) & (rows["gamma2_rad"] == gamma)]
+            failed = sel["failed"] == 1
+            crit, rep, slip = stats(sel["critical_angle_deg"][failed]), stats(sel["repose_angle_deg"]), stats(sel[SLIP])
+            g = float(sel["gamma2_over_pi"][0])
+            def mean_sd(st):
+                return ["nan" if st[0] is None else st[0], "nan" if st[1] is None else st[1]]
+            # The critical angles' n is `failed`: the repeats that never failed have none.
+            cells = [ratio, g, float(sel["corey"][0]), sel.size, int(failed.sum()), *mean_sd(crit),
+                     *mean_sd(rep), rep[2], *mean_sd(slip), slip[2], paper_angle(ratio, g)]
+            f.write(",".join(str(c) for c in cells) + "\n")
+    os.replace(path + ".partial", path)
+    return path
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -170,6 +202,7 @@ def main():
         note(f"{run}: no critical_angle.csv yet; drawing the {rows.size} finished repeats in {where}")
     out = save_figure(fig, os.path.join(run, "figure3.png"), title=title)
     print("plot:", out)
+    print("table:", write_table(run, rows))
 
 
 if __name__ == "__main__":

@@ -277,7 +277,7 @@ TEST(PlotCommand, PlottingACriticalAngleSweepDrawsFigure3EvenBeforeTheSweepHasFi
                                               repeat_row(0.625, 2, 25.9));
   const RunResult r = sheetflow_in(tmp.path(), "plot done");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(figures_listed(r), std::vector<std::string>{"figure3.png"});
+  EXPECT_EQ(figures_listed(r), (std::vector<std::string>{"figure3.png", "figure3.csv"}));  // the figure, its table
   // Unfinished: only repeats/ holds the rows of the repeats done so far.
   fs::create_directories(going / "repeats");
   write_text(going / "repeats" / "ratio0.5_gamma0pi_seed1.csv",

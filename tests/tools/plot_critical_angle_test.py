@@ -1,5 +1,6 @@
 """The labels of tools/plot_critical_angle.py's gamma2 axis: reduced fractions of pi; sweep tables with and
 without the slip column."""
+import csv
 import os
 import sys
 import tempfile
@@ -40,6 +41,35 @@ class SlipColumn(unittest.TestCase):
         rows, finished = self.rows(self.HEADER + ",slip_angle_deg", ["a,done,0.5,0,0,25,20,1,1,16.5"])
         self.assertTrue(finished)
         self.assertEqual(rows["slip_angle_deg"][0], 16.5)
+
+
+class Figure3Table(unittest.TestCase):
+    HEADER = ("case,status,r2_over_r1,gamma2_rad,gamma2_over_pi,critical_angle_deg,repose_angle_deg,failed,corey,"
+              "slip_angle_deg")
+
+    def test_each_shape_has_the_statistics_of_its_failed_repeats_and_the_papers_angle(self):
+        lines = ["s1,done,0.5,0,0,25,20,1,1,16", "s2,done,0.5,0,0,27,22,1,1,18",
+                 "b1,done,0.5,1.9634954084936207,0.625,30,29,1,0.881,27",
+                 "b2,done,0.5,1.9634954084936207,0.625,60,,0,0.881,28",  # never failed: not in the critical mean
+                 "b3,done,0.5,1.9634954084936207,0.625,34,31,1,0.881,29", "x,pending,0.5,0,0,,,,,"]
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, "sweep.csv"), "w") as f:
+                f.write(self.HEADER + "\n" + "".join(line + "\n" for line in lines))
+            rows, _ = pca.sweep_rows(os.path.join(d, "sweep.csv"))
+            path = pca.write_table(d, rows)
+            with open(path) as f:
+                table = list(csv.DictReader(f))
+        self.assertEqual(len(table), 2)
+        spheres, beach = table
+        self.assertEqual(float(spheres["critical_mean_deg"]), 26.0)
+        self.assertAlmostEqual(float(spheres["critical_sd_deg"]), 2 ** 0.5, places=12)
+        self.assertEqual(float(spheres["slip_mean_deg"]), 17.0)
+        self.assertEqual(float(spheres["paper_deg"]), 26.0)
+        self.assertEqual((int(beach["repeats"]), int(beach["failed"])), (3, 2))
+        self.assertEqual(float(beach["critical_mean_deg"]), 32.0)
+        self.assertEqual(int(beach["repose_n"]), 2)
+        self.assertEqual(int(beach["slip_n"]), 3)
+        self.assertEqual(float(beach["paper_deg"]), 32.9)
 
 
 if __name__ == "__main__":

@@ -164,7 +164,7 @@ void add_plot_command(CLI::App& cli) {
   CLI::App* sub = cli.add_subcommand(
       "plot",
       "Draw the standard figures of a run folder (sheet-flow, critical-angle, run, snapshots.h5), finished or "
-      "unfinished (.partial files); prints each figure's path");
+      "unfinished (.partial files); prints the path of each figure (and table) written");
   sub->add_option("run_dir", args->run_dir,
                   "Run folder written by sheetflow run, sheet-flow or critical-angle, or a sweep folder of "
                   "critical-angle cases")

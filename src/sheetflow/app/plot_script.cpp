@@ -76,7 +76,8 @@ PlotScriptOutcome run_plot_script_collecting(const std::string& script, const st
     outcome.failure = "cannot start " + *cmd;
     return outcome;
   }
-  const std::string tag = "plot: ";
+  // A figure ("plot: PATH") or the table beside it ("table: PATH"): both are files the script wrote.
+  const std::string tag = "plot: ", table_tag = "table: ";
   std::string line;
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, pipe)) {
@@ -85,6 +86,8 @@ PlotScriptOutcome run_plot_script_collecting(const std::string& script, const st
     line.pop_back();
     if (line.rfind(tag, 0) == 0)
       outcome.figures.emplace_back(line.substr(tag.size()));
+    else if (line.rfind(table_tag, 0) == 0)
+      outcome.figures.emplace_back(line.substr(table_tag.size()));
     else
       std::printf("%s\n", line.c_str());
     line.clear();

@@ -21,14 +21,15 @@ std::string plot_python();
 bool plot_python_imports(const std::vector<std::string>& modules);
 
 // What one script run did: `ok` if it was found and exited with status 0; `figures`, the files it reported
-// (its stdout lines "plot: PATH", one figure each); `failure`, why not when !ok.
+// (its stdout lines "plot: PATH", one figure each, and "table: PATH", the table of a figure); `failure`, why not
+// when !ok.
 struct PlotScriptOutcome {
   bool ok = false;
   std::vector<std::filesystem::path> figures;
   std::string failure;
 };
 // Runs tools/SCRIPT ARGS like run_plot_script, but prints nothing of its own: the script's stderr passes
-// through, its other stdout lines are copied to stdout, and the "plot:" lines are returned instead.
+// through, its other stdout lines are copied to stdout, and the "plot:" and "table:" lines are returned instead.
 PlotScriptOutcome run_plot_script_collecting(const std::string& script, const std::vector<std::string>& args);
 
 }  // namespace sheetflow::app
