@@ -37,7 +37,25 @@ scratch="$(mktemp -d /tmp/sheetflow-slurm-check.XXXXXX)"
 host="$(hostname -s)"
 pids=()
 cleanup() {
+  # This check's jobs first (SLURM_CONF points at its own controller): a step still running keeps slurmd from
+  # stopping, and a stopped slurmd leaves its step daemon behind.
+  if [ -n "${SLURM_CONF:-}" ]; then
+    jobs_left="$(squeue -h -o %i 2>/dev/null || true)"
+    [ -z "$jobs_left" ] || scancel $jobs_left 2>/dev/null || true
+  fi
   for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  # The daemons get 10 s to stop, then are killed, with any step daemon of this check's cluster (found by the
+  # SLURM_CONF in its environment) they left behind.
+  for _ in $(seq 50); do
+    alive=0
+    for p in "${pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && break
+    sleep 0.2
+  done
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+  for s in $(pgrep -f '^slurmstepd' 2>/dev/null || true); do
+    tr '\0' '\n' <"/proc/$s/environ" 2>/dev/null | grep -qx "SLURM_CONF=$scratch/slurm.conf" && kill -KILL "$s" 2>/dev/null || true
+  done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   if [ "${KEEP:-0}" = 1 ]; then echo "slurm_check: kept $scratch"; else rm -rf "$scratch"; fi
 }
