@@ -67,6 +67,8 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
     t.require(h.poisson_ratio >= 0.0 && h.poisson_ratio < 0.5, "poisson_ratio", "must be in [0, 0.5)");
     t.require(h.impact_speed > 0.0 && h.impact_speed <= 100.0, "impact_speed_m_per_s",
               "must be in (0, 100] m/s: the fastest normal impact the time step must resolve");
+    c.restitution = t.number("restitution", c.restitution);
+    t.require(c.restitution > 0.1 && c.restitution <= 1.0, "restitution", "must be in (0.1, 1] for the Hertz law");
   } else {
     const char* why = "applies to contact.law = \"hertz_mindlin\"; set it there, or remove it";
     for (const char* k : {"youngs_modulus_Pa", "poisson_ratio", "impact_speed_m_per_s"}) t.forbid(k, why);
@@ -75,27 +77,21 @@ void read_material(TomlTableReader& t, MaterialSpec& m) {
         t.number("tangential_stiffness_N_per_m", kDefaultTangentialToNormalStiffness * c.normal_stiffness);
     c.tangential_damping_ratio = t.number("tangential_damping_ratio", c.tangential_damping_ratio);
     c.rolling_friction = t.number("rolling_friction", c.rolling_friction);
-  }
-  c.restitution = t.number("restitution", c.restitution);
-  c.friction = t.number("friction", c.friction);
-  t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
-  if (!hertz) {
+    c.restitution = t.number("restitution", c.restitution);
     t.require(c.normal_stiffness > 0.0, "normal_stiffness_N_per_m", "must be positive (N/m)");
     t.require(c.tangential_stiffness > 0.0, "tangential_stiffness_N_per_m",
               "must be positive (N/m; default 2/7 of normal)");
-  }
-  if (hertz) {
-    t.require(c.restitution > 0.1 && c.restitution <= 1.0, "restitution", "must be in (0.1, 1] for the Hertz law");
-  } else {
     // At e <= exp(-2) = 0.135 the repulsive contact is overdamped and has no contact duration (time_step.hpp).
     t.require(c.restitution > std::exp(-2.0) && c.restitution <= 1.0, "restitution",
               "must be in (0.135, 1]: at or below exp(-2) = 0.135 the normal contact is overdamped and has no contact "
               "duration to derive the time step from");
+    t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
+    t.require(c.rolling_friction >= 0.0 && c.rolling_friction <= 1.0, "rolling_friction",
+              "must be in [0, 1] (the rolling moment's cap over R* F_n; 0, the default, is no rolling resistance)");
   }
+  c.friction = t.number("friction", c.friction);
+  t.require(m.density_kg_per_m3 > 0.0, "density_kg_per_m3", "must be positive (kg/m^3; quartz is 2650)");
   t.require(c.friction >= 0.0 && c.friction <= 10.0, "friction", "must be in [0, 10]");
-  t.require(c.tangential_damping_ratio >= 0.0, "tangential_damping_ratio", "must be >= 0");
-  t.require(c.rolling_friction >= 0.0 && c.rolling_friction <= 1.0, "rolling_friction",
-            "must be in [0, 1] (the rolling moment's cap over R* F_n; 0, the default, is no rolling resistance)");
   t.finish();
 }
 
