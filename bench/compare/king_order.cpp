@@ -6,7 +6,8 @@
 //       and shapes; fresh contact history and a fluid at rest under the case's wave from its start), and each
 //       is run STEPS steps with 1 and with 2 threads, REPEATS times (default 3), one after the other. Prints
 //       one line per run: order, threads, wall seconds, steps/s, body-steps/s, contacts, listed pairs. ONLY (e.g.
-//       "by_height:2") runs that order and thread count alone (for a profiler).
+//       "by_height:2") runs that order and thread count alone (for a profiler); "all" runs every one. REGIONS
+//       "per_pass" steps with one OpenMP region per pass instead of one per step (EngineOptions).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -64,13 +65,14 @@ World reordered(const World& w, const std::vector<std::size_t>& order) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s RUN_DIR STEPS [REPEATS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s RUN_DIR STEPS [REPEATS [ONLY|all [per_pass]]]\n", argv[0]);
     return 2;
   }
   const std::string dir = argv[1];
   const auto steps = static_cast<std::uint64_t>(std::atoll(argv[2]));
   const int repeats = argc > 3 ? std::atoi(argv[3]) : 3;
-  const std::string only = argc > 4 ? argv[4] : "";
+  const std::string only = argc > 4 && std::string(argv[4]) != "all" ? argv[4] : "";
+  const bool per_pass = argc > 5 && std::string(argv[5]) == "per_pass";
   const CaseSpec spec = read_case_text(read_text(dir + "/case.resolved.toml"), dir + "/case.resolved.toml", dir);
   auto saved = make_simulation(spec, build_world(spec));
   restore_checkpoint_bytes(read_text(dir + "/checkpoint.bin"), dir + "/checkpoint.bin", *saved);
@@ -87,13 +89,14 @@ int main(int argc, char** argv) {
       for (const int threads : {1, 2}) {
         if (!only.empty() && only != std::string(sorted ? "by_height:" : "as_saved:") + std::to_string(threads)) continue;
         auto sim = make_simulation(spec, reordered(w, sorted ? by_height : as_saved), nullptr, threads);
+        sim->set_one_region_per_step(!per_pass);
         sim->run_steps(200);  // springs and lists settle in
         const std::uint64_t rebuilds0 = sim->neighbours().rebuild_count();
         const auto t0 = std::chrono::steady_clock::now();
         sim->run_steps(steps);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("order=%s threads=%d wall_s=%.3f steps_per_s=%.0f body_steps_per_s=%.3g contacts=%llu pairs=%zu rebuilds=%llu\n",
-                    sorted ? "by_height" : "as_saved", threads, s, static_cast<double>(steps) / s,
+        std::printf("order=%s threads=%d regions=%s wall_s=%.3f steps_per_s=%.0f body_steps_per_s=%.3g contacts=%llu pairs=%zu rebuilds=%llu\n",
+                    sorted ? "by_height" : "as_saved", threads, per_pass ? "per_pass" : "per_step", s, static_cast<double>(steps) / s,
                     static_cast<double>(steps * w.bodies.size()) / s,
                     static_cast<unsigned long long>(sim->contact_stats().contacts), sim->neighbours().size(),
                     static_cast<unsigned long long>(sim->neighbours().rebuild_count() - rebuilds0));

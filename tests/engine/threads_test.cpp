@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <iostream>
 #include <optional>
+#include <string>
 
 #include "../testing/scene.hpp"
 #include "sheetflow/engine/simulation.hpp"
@@ -24,12 +25,18 @@ struct ThreadedRun {
 };
 
 // wet: the grains in a 20-slab column of water under a strong wave (the fluid exchange is threaded too).
+// one_region: the step in one parallel region (the default) or one region per pass; rolling_friction: the
+// linear law's rolling resistance; crowded: 150 overlapping grains (testing::crowded_grains) instead of 60
+// tumbling ones.
 ThreadedRun run_with_threads(int threads, int steps, bool wet = false,
-                             FluidVelocityAtGrain rule = FluidVelocityAtGrain::cm_slab) {
+                             FluidVelocityAtGrain rule = FluidVelocityAtGrain::cm_slab, bool one_region = true,
+                             double rolling_friction = 0.0, bool crowded = false) {
   LinearSpringDashpotParams p;
   p.normal_stiffness = 8000.0;
+  p.rolling_friction = rolling_friction;
   EngineOptions o{1.0e-6, 0.2 * 2.0 * r1, {}};
   o.threads = threads;
+  o.one_region_per_step = one_region;
   std::optional<FluidCoupling> fluid;
   if (wet) {
     FluidColumnSettings column;
@@ -38,7 +45,7 @@ ThreadedRun run_with_threads(int threads, int steps, bool wet = false,
     coupling.velocity_at_grain = rule;
     fluid.emplace(FluidColumn(column), FreeStream::sine(2.0, 0.02), coupling);
   }
-  ThreadedRun r{Simulation(testing::tumbling_grains(r1), ContactLaw{LinearSpringDashpot{p}}, o, std::move(fluid))};
+  ThreadedRun r{Simulation(crowded ? testing::crowded_grains(r1, 3) : testing::tumbling_grains(r1), ContactLaw{LinearSpringDashpot{p}}, o, std::move(fluid))};
   for (int done = 0; done < steps; done += 100) {
     r.sim.run_steps(100);
     r.most_contacts = std::max<std::uint64_t>(r.most_contacts, r.sim.contact_stats().contacts);
@@ -58,6 +65,47 @@ TEST(Threads, TwoThreadsTwiceGiveTheSameRunBitForBit) {
     if (wet) {
       const auto ua = a.fluid()->column().velocity(), ub = b.fluid()->column().velocity();
       for (std::size_t k = 0; k < ua.size(); ++k) EXPECT_EQ(ua[k], ub[k]) << "slab " << k;
+    }
+  }
+}
+
+// One region per step changes only where the threads wait: the same passes, cuts and sums as a region per
+// pass, so the same bits — through neighbour-list rebuilds (on one thread inside the region), the fluid's
+// implicit step, both coupling rules and rolling resistance.
+TEST(Threads, TheStepInOneParallelRegionGivesTheStepOfARegionPerPassBitForBit) {
+  struct Setting {
+    bool wet;
+    FluidVelocityAtGrain rule;
+    double rolling_friction;
+    bool crowded;
+  };
+  for (const Setting c : {Setting{false, FluidVelocityAtGrain::cm_slab, 0.0, true},
+                          Setting{false, FluidVelocityAtGrain::cm_slab, 0.1, true},
+                          Setting{true, FluidVelocityAtGrain::cm_slab, 0.0, false},
+                          Setting{true, FluidVelocityAtGrain::interpolated, 0.0, false}}) {
+    const ThreadedRun one = run_with_threads(2, 8000, c.wet, c.rule, true, c.rolling_friction, c.crowded);
+    const ThreadedRun per_pass = run_with_threads(2, 8000, c.wet, c.rule, false, c.rolling_friction, c.crowded);
+    const Simulation &a = one.sim, &b = per_pass.sim;
+    const std::string what = std::string(c.crowded ? "crowded, " : "") + (c.wet ? "wet" : "dry") + (c.rolling_friction > 0.0 ? ", rolling" : "") +
+                             (c.rule == FluidVelocityAtGrain::interpolated ? ", interpolated" : "");
+    ASSERT_GT(one.most_contacts, 1u) << "the grains collide, " << what;
+    ASSERT_GT(a.neighbours().rebuild_count(), 2u) << "the list was rebuilt during the run, " << what;
+    EXPECT_EQ(a.neighbours().rebuild_count(), b.neighbours().rebuild_count()) << what;
+    EXPECT_EQ(a.contact_stats().contacts, b.contact_stats().contacts) << what;
+    EXPECT_EQ(a.contact_stats().force_from_fixed, b.contact_stats().force_from_fixed) << what;
+    EXPECT_EQ(a.world().step, b.world().step);
+    EXPECT_EQ(a.world().time, b.world().time);
+    for (std::size_t i = 0; i < a.world().bodies.size(); ++i) {
+      EXPECT_EQ(a.world().bodies.position[i], b.world().bodies.position[i]) << "body " << i << ", " << what;
+      EXPECT_EQ(a.world().bodies.velocity[i], b.world().bodies.velocity[i]) << "body " << i << ", " << what;
+      EXPECT_EQ(a.world().bodies.angular_momentum[i], b.world().bodies.angular_momentum[i]) << "body " << i;
+      EXPECT_EQ(a.world().bodies.angular_velocity[i], b.world().bodies.angular_velocity[i]) << "body " << i;
+      EXPECT_EQ(a.world().bodies.force[i], b.world().bodies.force[i]) << "body " << i << ", " << what;
+    }
+    if (c.wet) {
+      const auto ua = a.fluid()->column().velocity(), ub = b.fluid()->column().velocity();
+      for (std::size_t k = 0; k < ua.size(); ++k) EXPECT_EQ(ua[k], ub[k]) << "slab " << k << ", " << what;
+      EXPECT_EQ(a.fluid()->force_on_fixed_bodies_N(), b.fluid()->force_on_fixed_bodies_N()) << what;
     }
   }
 }

@@ -199,68 +199,93 @@ void accumulate_walls(World& w, const NeighbourList& list, WallHistory& wall_his
 
 }  // namespace detail
 
+namespace detail {
+
+// The threaded contact loop in three parts, so that a step can run it inside its own parallel region
+// (Simulation::step). prepare: on one thread, before the region — the scratch sized for `threads`; returns the
+// pair cuts (the list's cache, refreshed by balanced_cuts after a rebuild).
+inline const std::vector<std::size_t>& prepare_threaded_contacts(World& w, NeighbourList& list, ContactScratch& s,
+                                                                 std::size_t threads) {
+  if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
+  s.force.resize(threads);
+  s.torque.resize(threads);
+  s.stats.assign(threads, ContactStats{});
+  return list.balanced_cuts(w, threads);
+}
+
+// On every thread of the team: its part of the pairs (cut by expected work, NeighbourList::balanced_cuts: a
+// touching pair costs ~10 rejected ones, and in a bed numbered bottom-up the lower half of the list holds most
+// of the contacts) and of the wall contacts into its own arrays; a barrier; then the sum, in thread order,
+// for the bodies of its part of the step's cut, which it integrates next. A smaller team than planned splits
+// evenly.
+template <bool Rolling, class Law>
+void threaded_contacts_part(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
+                            const ContactOptions& opt, double dt, ContactScratch& s,
+                            const std::vector<std::size_t>& cuts, const ThreadPart& me, const BodySplit* split) {
+  auto& bodies = w.bodies;
+  const std::size_t n = bodies.size(), pairs = list.size();
+  const auto nb = static_cast<std::uint32_t>(w.balls.size());
+  const std::size_t t = me.index, used = me.count;
+  auto& f = s.force[t];
+  auto& tq = s.torque[t];
+  f.assign(n, Vec3{});
+  tq.assign(n, Vec3{});
+  ContactStats mine;  // on this thread's stack: the parts' stats side by side would share cache lines
+  const bool as_planned = used + 1 == cuts.size() && cuts.back() == pairs;
+  accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
+                            as_planned ? cuts[t + 1] : me.end(pairs), f.data(), tq.data(), mine);
+  accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt,
+                            static_cast<std::uint32_t>(ball_part_begin(split, me, nb)),
+                            static_cast<std::uint32_t>(ball_part_end(split, me, nb)), f.data(), tq.data(), mine);
+  s.stats[t] = mine;
+#pragma omp barrier
+  const std::size_t i1 = part_end(split, me, n);
+  for (std::size_t i = part_begin(split, me, n); i < i1; ++i) {
+    for (std::size_t k = 0; k < used; ++k) {
+      bodies.force[i] += s.force[k][i];
+      bodies.torque[i] += s.torque[k][i];
+    }
+  }
+}
+
+// After the region: the threads' statistics, in thread order.
+inline ContactStats merged_contact_stats(const ContactScratch& s) {
+  ContactStats stats;
+  for (const ContactStats& part : s.stats) merge(stats, part);
+  return stats;
+}
+
+}  // namespace detail
+
 // Adds contact forces and torques (about each body's CM) into bodies.force / bodies.torque. One thread adds
 // in list order, pairs then walls. With threads > 1 the pairs (by expected work, NeighbourList::balanced_cuts)
 // and balls are cut into one contiguous part per thread, each accumulated apart and summed per body in thread
-// order: the result depends on the thread count (round-off) but is repeatable for a given one. (Owner-computes, each thread adding into its own bodies and
-// handing cross pairs over, was measured no faster on bottom-up beds and does extra work for every pair that
-// crosses, half of them in a randomly numbered bed: docs/PERFORMANCE.md, session 7.) Rolling: add the law's
-// rolling moments (the list and wall history must keep rolling history: NeighbourList::keep_rolling_moments).
+// order: the result depends on the thread count (round-off) but is repeatable for a given one. (Owner-computes,
+// each thread adding into its own bodies and handing cross pairs over, was measured no faster on bottom-up beds
+// and does extra work for every pair that crosses, half of them in a randomly numbered bed: docs/PERFORMANCE.md,
+// session 7.) Rolling: add the law's rolling moments (the list and wall history must keep rolling history:
+// NeighbourList::keep_rolling_moments).
 template <bool Rolling = false, class Law>
 ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall_history, const Law& law,
                                 const ContactOptions& opt, double dt, ContactScratch* scratch = nullptr,
                                 int threads = 1, const BodySplit* split = nullptr) {
   auto& bodies = w.bodies;
-  const std::size_t pairs = list.size();
-  const auto nb = static_cast<std::uint32_t>(w.balls.size());
-  if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
   if (threads <= 1 || scratch == nullptr) {
+    if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
     ContactStats stats;
-    detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, 0, pairs, bodies.force.data(), bodies.torque.data(),
-                                      stats);
-    detail::accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt, 0, nb, bodies.force.data(),
+    detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, 0, list.size(), bodies.force.data(),
+                                      bodies.torque.data(), stats);
+    detail::accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt, 0,
+                                      static_cast<std::uint32_t>(w.balls.size()), bodies.force.data(),
                                       bodies.torque.data(), stats);
     return stats;
   }
-  ContactScratch& s = *scratch;
-  const std::size_t n = bodies.size();
-  const auto t_count = static_cast<std::size_t>(threads);
-  s.force.resize(t_count);
-  s.torque.resize(t_count);
-  s.stats.assign(t_count, ContactStats{});
-  const std::vector<std::size_t>& cuts = list.balanced_cuts(w, t_count);
+  const std::vector<std::size_t>& cuts =
+      detail::prepare_threaded_contacts(w, list, *scratch, static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
-  {
-    const ThreadPart me = this_thread_part();
-    const std::size_t t = me.index, used = me.count;
-    auto& f = s.force[t];
-    auto& tq = s.torque[t];
-    f.assign(n, Vec3{});
-    tq.assign(n, Vec3{});
-    ContactStats mine;  // on this thread's stack: the parts' stats side by side would share cache lines
-    // Pairs cut by work (touching pairs cost ~10 rejected ones), not by count: in a bed numbered bottom-up
-    // the lower half of the list holds most of the contacts. A smaller team than asked splits evenly.
-    const bool as_planned = used == t_count;
-    detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
-                                      as_planned ? cuts[t + 1] : me.end(pairs), f.data(), tq.data(), mine);
-    detail::accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt,
-                                      static_cast<std::uint32_t>(ball_part_begin(split, me, nb)),
-                                      static_cast<std::uint32_t>(ball_part_end(split, me, nb)), f.data(), tq.data(),
-                                      mine);
-    s.stats[t] = mine;
-#pragma omp barrier
-    // Each thread sums the bodies of its part of the step's cut, which it integrates next.
-    const std::size_t i1 = part_end(split, me, n);
-    for (std::size_t i = part_begin(split, me, n); i < i1; ++i) {
-      for (std::size_t k = 0; k < used; ++k) {
-        bodies.force[i] += s.force[k][i];
-        bodies.torque[i] += s.torque[k][i];
-      }
-    }
-  }
-  ContactStats stats;
-  for (const ContactStats& part : s.stats) detail::merge(stats, part);
-  return stats;
+  detail::threaded_contacts_part<Rolling>(w, list, wall_history, law, opt, dt, *scratch, cuts, this_thread_part(),
+                                          split);
+  return detail::merged_contact_stats(*scratch);
 }
 
 }  // namespace sheetflow

@@ -21,19 +21,23 @@ void NeighbourList::configure(const World& w, double skin, double max_radius) {
   wall_balls_.clear();
 }
 
-bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* split) const {
+bool NeighbourList::moved_beyond_half_skin(const World& w, std::size_t begin, std::size_t end) const {
   const auto& p = w.balls.position;
   if (position_at_build_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   const PeriodicImage image = w.box.image();
-  const std::size_t n = p.size();
+  bool moved = false;
+  for (std::size_t i = begin; i < end && !moved; ++i) moved = norm2(image(p[i] - position_at_build_[i])) > limit2;
+  return moved;
+}
+
+bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* split) const {
+  const std::size_t n = w.balls.size();
+  if (position_at_build_.size() != n) return true;
   std::atomic<bool> moved{false};
   on_each_thread(threads, [&](const ThreadPart me) {
-    const std::size_t end = ball_part_end(split, me, n);
-    bool mine = false;
-    for (std::size_t i = ball_part_begin(split, me, n); i < end && !mine; ++i)
-      mine = norm2(image(p[i] - position_at_build_[i])) > limit2;
-    if (mine) moved.store(true, std::memory_order_relaxed);
+    if (moved_beyond_half_skin(w, ball_part_begin(split, me, n), ball_part_end(split, me, n)))
+      moved.store(true, std::memory_order_relaxed);
   });
   return moved.load(std::memory_order_relaxed);
 }

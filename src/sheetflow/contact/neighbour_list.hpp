@@ -24,6 +24,9 @@ class NeighbourList {
   // search, each over the balls of its part of `split` if given (else an even cut); the list is the same
   // for any thread count.
   void rebuild(const World& world, int threads = 1, const BodySplit* split = nullptr);
+  // Has a ball of [begin, end) moved more than half the skin since the last build (or was the list built for
+  // other balls)? The skin check of update() for one thread's part of the balls, on the calling thread.
+  bool moved_beyond_half_skin(const World& world, std::size_t begin, std::size_t end) const;
 
   std::size_t size() const { return a_.size(); }
   const std::vector<std::uint32_t>& first() const { return a_; }

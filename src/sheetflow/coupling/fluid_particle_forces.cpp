@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
@@ -48,36 +49,46 @@ void FluidCoupling::derive_drag_constants() {
 }
 
 void FluidCoupling::exchange(World& w, double t, double dt, int threads, const BodySplit* split) {
+  prepare_exchange(w, t, dt, threads);
+  on_each_thread(threads, [&](const ThreadPart me) { exchange_part(w, t, dt, me, split); });
+  finish_exchange(w);
+}
+
+void FluidCoupling::prepare_exchange(World& w, double t, double dt, int threads) {
   Bodies& b = w.bodies;
   if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::exchange before attach");
   const std::size_t n = column_.slabs();
-  const double dz = column_.dz();
-  auto c = column_.concentration();
-
-  const double rho = column_.settings().density_kg_per_m3;
-  const double cm = s_.added_mass_coefficient;
   pressure_gradient_ = dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
-  const double inv_area = 1.0 / w.box.plan_area();
   beta_.resize(b.size());
   slab_.resize(b.size());
   // Each thread sums its contiguous part of the bodies into its own slab sums; the parts are then added in
   // thread order, so a run repeats bit for bit for a given thread count (one thread: the plain sum).
-  const auto parts = static_cast<std::size_t>(std::max(threads, 1));
-  part_c_.assign(parts * n, 0.0);
-  part_source_.assign(parts * n, 0.0);
-  part_inertia_.assign(parts * n, 0.0);
-  part_drag_.assign(parts * n, 0.0);
-  part_fixed_x_.assign(parts, 0.0);
-  const bool interpolate = s_.velocity_at_grain == FluidVelocityAtGrain::interpolated;
-  if (interpolate) {
+  parts_ = static_cast<std::size_t>(std::max(threads, 1));
+  part_c_.assign(parts_ * n, 0.0);
+  part_source_.assign(parts_ * n, 0.0);
+  part_inertia_.assign(parts_ * n, 0.0);
+  part_drag_.assign(parts_ * n, 0.0);
+  part_fixed_x_.assign(parts_, 0.0);
+  if (s_.velocity_at_grain == FluidVelocityAtGrain::interpolated) {
     upper_weight_.resize(b.size());
-    part_inertia_up_.assign(parts * n, 0.0);
-    part_drag_up_.assign(parts * n, 0.0);
+    part_inertia_up_.assign(parts_ * n, 0.0);
+    part_drag_up_.assign(parts_ * n, 0.0);
     inertia_up_.assign(n, 0.0);  // entry k: slabs k and k + 1; the last stays 0
     drag_up_.assign(n, 0.0);
   }
-  bad_body_.assign(parts, b.size());
+  bad_body_.assign(parts_, b.size());
+  failure_ = nullptr;
+}
 
+bool FluidCoupling::exchange_part(World& w, double t, double dt, const ThreadPart& me, const BodySplit* split) {
+  Bodies& b = w.bodies;
+  const std::size_t n = column_.slabs();
+  const double dz = column_.dz();
+  auto c = column_.concentration();
+  const double rho = column_.settings().density_kg_per_m3;
+  const double cm = s_.added_mass_coefficient;
+  const double inv_area = 1.0 / w.box.plan_area();
+  const bool interpolate = s_.velocity_at_grain == FluidVelocityAtGrain::interpolated;
   auto u = column_.velocity();
   const double top = column_.height_m();
   // Pass 1: buoyancy and pressure gradient on the grains; drag factors from the slip at the start of the
@@ -131,55 +142,59 @@ void FluidCoupling::exchange(World& w, double t, double dt, int threads, const B
   };
   const auto sum_parts = [&](std::vector<double>& into, const std::vector<double>& part) {
     std::fill(into.begin(), into.end(), 0.0);
-    for (std::size_t p = 0; p < parts; ++p)
+    for (std::size_t p = 0; p < parts_; ++p)
       for (std::size_t k = 0; k < n; ++k) into[k] += part[p * n + k];
   };
 
-  std::exception_ptr failure;
-  on_each_thread(threads, [&](const ThreadPart me) {
-    const std::size_t i0 = part_begin(split, me, b.size()), i1 = part_end(split, me, b.size()), off = me.index * n;
-    // The slab concentrations (and c*), summed over the parts in thread order.
-    add_slab_concentration(w, dz, s_.rule, i0, i1, std::span<double>(part_c_.data() + off, n));
+  const std::size_t i0 = part_begin(split, me, b.size()), i1 = part_end(split, me, b.size()), off = me.index * n;
+  // The slab concentrations (and c*), summed over the parts in thread order.
+  add_slab_concentration(w, dz, s_.rule, i0, i1, std::span<double>(part_c_.data() + off, n));
 #pragma omp barrier
 #pragma omp single
-    {
-      sum_parts(raw_c_, part_c_);
-      for (std::size_t k = 0; k < n; ++k) {
-        c[k] = std::min(raw_c_[k], s_.concentration_cap);
-        correction_[k] = concentration_correction(c[k]);
-      }
+  {
+    sum_parts(raw_c_, part_c_);
+    for (std::size_t k = 0; k < n; ++k) {
+      c[k] = std::min(raw_c_[k], s_.concentration_cap);
+      correction_[k] = concentration_correction(c[k]);
     }
-    first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off,
-               interpolate ? part_inertia_up_.data() + off : nullptr, interpolate ? part_drag_up_.data() + off : nullptr);
+  }
+  first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off,
+             interpolate ? part_inertia_up_.data() + off : nullptr, interpolate ? part_drag_up_.data() + off : nullptr);
 #pragma omp barrier
 #pragma omp single
-    {
-      sum_parts(source_, part_source_);
-      sum_parts(inertia_, part_inertia_);
-      sum_parts(drag_, part_drag_);
-      if (interpolate) {
-        sum_parts(inertia_up_, part_inertia_up_);
-        sum_parts(drag_up_, part_drag_up_);
+  {
+    sum_parts(source_, part_source_);
+    sum_parts(inertia_, part_inertia_);
+    sum_parts(drag_, part_drag_);
+    if (interpolate) {
+      sum_parts(inertia_up_, part_inertia_up_);
+      sum_parts(drag_up_, part_drag_up_);
+    }
+    if (dt > 0.0) {
+      std::copy(u.begin(), u.end(), previous_u_.begin());
+      try {  // an exception must not leave the parallel region: kept and thrown by finish_exchange
+        if (interpolate)
+          column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_,
+                          std::span(inertia_up_).first(n - 1), std::span(drag_up_).first(n - 1));
+        else
+          column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
+      } catch (...) {
+        failure_ = std::current_exception();
       }
-      if (dt > 0.0) {
-        std::copy(u.begin(), u.end(), previous_u_.begin());
-        try {  // an exception must not leave the parallel region: kept and thrown after it
-          if (interpolate)
-            column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_,
-                            std::span(inertia_up_).first(n - 1), std::span(drag_up_).first(n - 1));
-          else
-            column_.advance(dt, pressure_gradient_, source_, free_stream_.velocity_m_per_s(t), inertia_, drag_);
-        } catch (...) {
-          failure = std::current_exception();
-        }
-        for (std::size_t k = 0; k < n; ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
-      }
-    }  // the implicit barrier of `single`: every thread sees the new u and du/dt
-    if (!failure) second_pass(i0, i1, part_fixed_x_[me.index], bad_body_[me.index]);
-  });
-  if (failure) std::rethrow_exception(failure);
+      for (std::size_t k = 0; k < n; ++k) dudt_[k] = (u[k] - previous_u_[k]) / dt;
+    }
+  }  // the implicit barrier of `single`: every thread sees the new u and du/dt
+  if (failure_) return false;
+  second_pass(i0, i1, part_fixed_x_[me.index], bad_body_[me.index]);
+  return bad_body_[me.index] == b.size();
+}
+
+void FluidCoupling::finish_exchange(const World& w) {
+  if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));
   fixed_force_x_ = 0.0;
-  for (std::size_t p = 0; p < parts; ++p) fixed_force_x_ += part_fixed_x_[p];
+  for (std::size_t p = 0; p < parts_; ++p) fixed_force_x_ += part_fixed_x_[p];
+  const Bodies& b = w.bodies;
+  auto u = column_.velocity();
   for (const std::size_t i : bad_body_) {
     if (i == b.size()) continue;
     const std::size_t k = slab_[i];

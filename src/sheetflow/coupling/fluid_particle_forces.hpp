@@ -2,6 +2,7 @@
 // added mass and drag on every grain, and the same drag and added-mass forces back on the fluid slabs.
 #pragma once
 
+#include <exception>
 #include <vector>
 
 #include "sheetflow/coupling/drag_law.hpp"
@@ -47,6 +48,13 @@ class FluidCoupling {
   // drag the fluid as obstacles. threads: OpenMP threads over the bodies, in the parts of `split` (the
   // integrator's) if given, else an even cut.
   void exchange(World& w, double t_s, double dt_s, int threads = 1, const BodySplit* split = nullptr);
+  // exchange() in three parts, for a step that runs in its own parallel region: prepare_exchange on one
+  // thread before the region (throws on a bad state), exchange_part on every thread of the team (`threads`
+  // of them: it holds barriers; false if the fluid solve failed or a body of this part got a non-finite force),
+  // finish_exchange on one thread after it (throws what the parts found).
+  void prepare_exchange(World& w, double t_s, double dt_s, int threads);
+  bool exchange_part(World& w, double t_s, double dt_s, const ThreadPart& me, const BodySplit* split);
+  void finish_exchange(const World& w);
 
   // Still water until t_s, then the free stream from its own t = 0 (a bed settles before the wave).
   void start_forcing_at(double t_s) { free_stream_ = free_stream_.starting_at(t_s); }
@@ -84,6 +92,8 @@ class FluidCoupling {
   // non-finite force of pass 2 ([thread]); kept between exchanges.
   std::vector<double> part_c_, part_source_, part_inertia_, part_drag_, part_fixed_x_, part_inertia_up_, part_drag_up_;
   std::vector<std::size_t> bad_body_;
+  std::size_t parts_ = 1;           // threads of the exchange under way
+  std::exception_ptr failure_;      // what the fluid solve threw inside the parallel region
 };
 
 }  // namespace sheetflow

@@ -22,14 +22,17 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 
 }  // namespace
 
+void kick_range(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end) {
+  for (std::size_t k = begin; k < end; ++k) {
+    if (b.inv_mass[k] == 0.0) continue;
+    kick_body(b, k, h, refresh_angular_velocity);
+  }
+}
+
 void kick(Bodies& b, double h, int threads, bool refresh_angular_velocity, const BodySplit* split) {
   const std::size_t n = b.size();
   on_each_thread(threads, [&](const ThreadPart me) {
-    const std::size_t end = part_end(split, me, n);
-    for (std::size_t k = part_begin(split, me, n); k < end; ++k) {
-      if (b.inv_mass[k] == 0.0) continue;
-      kick_body(b, k, h, refresh_angular_velocity);
-    }
+    kick_range(b, h, refresh_angular_velocity, part_begin(split, me, n), part_end(split, me, n));
   });
 }
 
@@ -222,7 +225,9 @@ void turn_tops(TopRows& r, double dt) {
   }
 }
 
-// The drift of bodies [begin, end). Positions are drifted at once; symmetric tops are turned a batch at a
+}  // namespace
+
+// Positions are drifted at once; symmetric tops are turned a batch at a
 // time (turn_tops), other bodies two at a time by the splitting. Each body's derived state is computed from
 // its new state in registers: reading back what was just stored, in other widths, stalls the store-to-load
 // forwarding.
@@ -291,8 +296,6 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     finish(waiting, waiting_q, waiting_l);
   }
 }
-
-}  // namespace
 
 void drift(World& w, double dt, int threads, const BodySplit* split) {
   // Every body drifts on its own (the pairing above only interleaves arithmetic), so the result is the

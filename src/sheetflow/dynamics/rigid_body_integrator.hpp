@@ -1,6 +1,8 @@
 // Time-reversible rigid-body integrator: velocity Verlet for translation, NO_SQUISH splitting for rotation.
 #pragma once
 
+#include <cstddef>
+
 #include "sheetflow/parallel/body_split.hpp"
 #include "sheetflow/world/world.hpp"
 
@@ -13,6 +15,8 @@ namespace sheetflow {
 // the new angular momentum.
 void kick(Bodies& bodies, double h, int threads = 1, bool refresh_angular_velocity = false,
           const BodySplit* split = nullptr);
+// The half kick of bodies [begin, end) only, on the calling thread (a thread's part inside a parallel region).
+void kick_range(Bodies& bodies, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end);
 
 // Drift by dt: x += v dt (wrapped into the periodic box) and the free rotation of each body. A body of any
 // inertia turns by the symmetric splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of Miller et al. (2002,
@@ -22,6 +26,8 @@ void kick(Bodies& bodies, double h, int threads = 1, bool refresh_angular_veloci
 // every composite grain), both exact rotations too. Refreshes ball positions and world angular velocities.
 // Threads as for kick.
 void drift(World& world, double dt, int threads = 1, const BodySplit* split = nullptr);
+// The drift of bodies [begin, end) only, on the calling thread.
+void drift_range(World& world, double dt, std::size_t begin, std::size_t end);
 
 // The splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of one body's free rotation by dt, whatever its
 // inertia (the general path of drift; exposed for tests).

@@ -2,6 +2,7 @@
 #include "sheetflow/engine/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 #include <type_traits>
 
@@ -60,6 +61,7 @@ void Simulation::refresh_forces() {
 void Simulation::step() {
   const double dt = options_.dt;
   const int threads = options_.threads;
+  if (threads > 1 && options_.one_region_per_step) return step_in_one_region();
   // Kick and drift stay separate passes: fused, each body's work becomes one long dependency chain and the
   // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).
   kick(world_.bodies, 0.5 * dt, threads, false, &body_split_);
@@ -67,6 +69,58 @@ void Simulation::step() {
   if (has_balls()) list_.update(world_, threads, &body_split_);
   compute_forces(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true, &body_split_);
+  world_.time += dt;
+  ++world_.step;
+}
+
+void Simulation::step_in_one_region() {
+  const double dt = options_.dt, t = world_.time + dt;
+  const int threads = options_.threads;
+  const bool balls = has_balls();
+  // On this thread, before the region: what the parts share (sizes, cuts, the fluid's forcing at t).
+  const std::vector<std::size_t>* cuts = nullptr;
+  if (balls) cuts = &detail::prepare_threaded_contacts(world_, list_, contact_scratch_, static_cast<std::size_t>(threads));
+  if (fluid_) fluid_->prepare_exchange(world_, t, dt, threads);
+  const std::size_t n = world_.bodies.size(), nb = world_.balls.size();
+  std::atomic<bool> moved{false};
+#pragma omp parallel num_threads(threads)
+  {
+    const ThreadPart me = this_thread_part();
+    const std::size_t i0 = part_begin(&body_split_, me, n), i1 = part_end(&body_split_, me, n);
+    // Kick and drift of this thread's bodies, then its balls' skin check.
+    kick_range(world_.bodies, 0.5 * dt, false, i0, i1);
+    drift_range(world_, dt, i0, i1);
+    if (balls && list_.moved_beyond_half_skin(world_, ball_part_begin(&body_split_, me, nb),
+                                              ball_part_end(&body_split_, me, nb)))
+      moved.store(true, std::memory_order_relaxed);
+#pragma omp barrier
+    if (moved.load(std::memory_order_relaxed)) {
+#pragma omp single
+      {  // rare (a ball moved half the skin): on one thread; the list is the same for any thread count
+        list_.rebuild(world_, 1, &body_split_);
+        list_.balanced_cuts(world_, static_cast<std::size_t>(threads));
+      }
+    }
+    start_forces_with_gravity_range(world_, i0, i1);
+    if (balls)
+      std::visit(
+          [&](const auto& law) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(law)>, LinearSpringDashpot>)
+              if (rolling_)
+                return detail::threaded_contacts_part<true>(world_, list_, wall_history_, law, options_.contact, dt,
+                                                            contact_scratch_, *cuts, me, &body_split_);
+            detail::threaded_contacts_part<false>(world_, list_, wall_history_, law, options_.contact, dt,
+                                                  contact_scratch_, *cuts, me, &body_split_);
+          },
+          law_);
+    // The fluid's passes read and write this thread's bodies only, between its own barriers.
+    // A part whose fluid forces failed is not kicked: finish_exchange throws, as exchange() would have before
+    // the kick.
+    const bool kick_part = !fluid_ || fluid_->exchange_part(world_, t, dt, me, &body_split_);
+    if (kick_part) kick_range(world_.bodies, 0.5 * dt, /*refresh_angular_velocity=*/true, i0, i1);
+  }
+  if (balls) stats_ = detail::merged_contact_stats(contact_scratch_);
+  if (fluid_) fluid_->finish_exchange(world_);
   world_.time += dt;
   ++world_.step;
 }

@@ -25,6 +25,10 @@ struct EngineOptions {
   // OpenMP threads of the step. Results are repeatable bit for bit for a given count; other counts differ
   // by round-off in the contact-force sums (and so, in a chaotic bed, in detail but not in statistics).
   int threads = 1;
+  // threads > 1: the whole step in one parallel region, its passes separated by barriers (false: each pass
+  // opens its own region, as before session 17). The same arithmetic in the same order either way, bit for
+  // bit; one region starts the team once per step instead of seven times (docs/PERFORMANCE.md, session 17).
+  bool one_region_per_step = true;
 };
 
 struct Energies {
@@ -49,6 +53,8 @@ class Simulation {
   World& world() { return world_; }
   const World& world() const { return world_; }
   const EngineOptions& options() const { return options_; }
+  // EngineOptions::one_region_per_step after construction (benchmarks and tests compare the two; the same bits).
+  void set_one_region_per_step(bool on) { options_.one_region_per_step = on; }
   const ContactStats& contact_stats() const { return stats_; }
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
@@ -64,6 +70,8 @@ class Simulation {
   // step_dt: the step the forces end (dt; 0 when only re-evaluating: springs and fluid do not advance);
   // t_s: the time the forces are for.
   void compute_forces(double step_dt, double t_s);
+  // step() with threads > 1 and one_region_per_step.
+  void step_in_one_region();
   // Cuts the bodies between the threads by mobile count (again after the world was edited or restored).
   void plan_body_split();
 
