@@ -3,7 +3,9 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sheetflow/contact/laws/hertz_mindlin.hpp"
@@ -63,7 +65,8 @@ inline void track_overlap(ContactStats& s, double overlap, double diameter, std:
 
 // Per-thread force and torque accumulators of the threaded contact loop, kept between steps.
 struct ContactScratch {
-  std::vector<std::vector<Vec3>> force, torque;  // [thread][body]
+  std::vector<std::vector<Vec3>> force, torque;  // [thread][body], valid over span[thread]
+  std::vector<std::pair<std::size_t, std::size_t>> span;  // [thread]: the bodies [first, second) it zeroed
   std::vector<ContactStats> stats;               // [thread]
 };
 
@@ -210,6 +213,7 @@ inline const std::vector<std::size_t>& prepare_threaded_contacts(World& w, Neigh
   s.force.resize(threads);
   s.torque.resize(threads);
   s.stats.assign(threads, ContactStats{});
+  s.span.assign(threads, {0, 0});
   return list.balanced_cuts(w, threads);
 }
 
@@ -228,20 +232,35 @@ void threaded_contacts_part(World& w, NeighbourList& list, WallHistory& wall_his
   const std::size_t t = me.index, used = me.count;
   auto& f = s.force[t];
   auto& tq = s.torque[t];
-  f.assign(n, Vec3{});
-  tq.assign(n, Vec3{});
-  ContactStats mine;  // on this thread's stack: the parts' stats side by side would share cache lines
+  f.resize(n);
+  tq.resize(n);
   const bool as_planned = used + 1 == cuts.size() && cuts.back() == pairs;
+  const auto b0 = static_cast<std::uint32_t>(ball_part_begin(split, me, nb));
+  const auto b1 = static_cast<std::uint32_t>(ball_part_end(split, me, nb));
+  // The bodies this part can touch: those of its pairs and of its balls near a wall. Only they are zeroed
+  // here and summed after the barrier (a thread's arrays hold stale values elsewhere).
+  std::pair<std::size_t, std::size_t> span = as_planned ? list.cut_body_spans()[t] : std::pair<std::size_t, std::size_t>{0, n};
+  for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
+    const std::vector<std::uint32_t>& near = list.wall_candidates(wi);
+    for (auto it = std::lower_bound(near.begin(), near.end(), b0); it != near.end() && *it < b1; ++it) {
+      const std::size_t body = w.balls.body[*it];
+      span = span.first < span.second ? std::pair{std::min(span.first, body), std::max(span.second, body + 1)}
+                                      : std::pair{body, body + 1};
+    }
+  }
+  std::fill(f.begin() + static_cast<std::ptrdiff_t>(span.first), f.begin() + static_cast<std::ptrdiff_t>(span.second), Vec3{});
+  std::fill(tq.begin() + static_cast<std::ptrdiff_t>(span.first), tq.begin() + static_cast<std::ptrdiff_t>(span.second), Vec3{});
+  s.span[t] = span;
+  ContactStats mine;  // on this thread's stack: the parts' stats side by side would share cache lines
   accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
                             as_planned ? cuts[t + 1] : me.end(pairs), f.data(), tq.data(), mine);
-  accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt,
-                            static_cast<std::uint32_t>(ball_part_begin(split, me, nb)),
-                            static_cast<std::uint32_t>(ball_part_end(split, me, nb)), f.data(), tq.data(), mine);
+  accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt, b0, b1, f.data(), tq.data(), mine);
   s.stats[t] = mine;
 #pragma omp barrier
   const std::size_t i1 = part_end(split, me, n);
   for (std::size_t i = part_begin(split, me, n); i < i1; ++i) {
     for (std::size_t k = 0; k < used; ++k) {
+      if (i < s.span[k].first || i >= s.span[k].second) continue;  // part k touched no contact of body i
       bodies.force[i] += s.force[k][i];
       bodies.torque[i] += s.torque[k][i];
     }

@@ -173,6 +173,16 @@ const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std
     sum += weight(p);
     while (part < parts && sum * parts >= total * part) cuts_[part++] = p + 1;
   }
+  cut_spans_.assign(parts, {0, 0});
+  const auto& body = w.balls.body;
+  for (std::size_t t = 0; t < parts; ++t) {
+    std::size_t lo = w.bodies.size(), hi = 0;
+    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) {
+      lo = std::min<std::size_t>({lo, body[a_[p]], body[b_[p]]});
+      hi = std::max<std::size_t>({hi, body[a_[p]] + std::size_t{1}, body[b_[p]] + std::size_t{1}});
+    }
+    if (lo < hi) cut_spans_[t] = {lo, hi};
+  }
   return cuts_;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sheetflow/contact/cell_list.hpp"
@@ -54,6 +55,10 @@ class NeighbourList {
   // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test). Computed from the
   // list and its build positions only, so it is the same after a checkpoint is restored.
   const std::vector<std::size_t>& balanced_cuts(const World& world, std::size_t parts);
+  // With balanced_cuts (the same call computes both): for each part, the bodies [first, second) that its pairs
+  // touch. In a bed numbered bottom-up a part's pairs reach only its own layers and one beyond, so the
+  // threaded contact loop zeroes and sums this span of its force arrays, not every body.
+  const std::vector<std::pair<std::size_t, std::size_t>>& cut_body_spans() const { return cut_spans_; }
   void forget_cuts() { cuts_.clear(); }
   static constexpr std::size_t kContactPairWeight = 10;
   double skin() const { return skin_; }
@@ -79,6 +84,7 @@ class NeighbourList {
   std::vector<Vec3> new_spring_, new_rolling_;
   std::uint64_t rebuilds_ = 0;
   std::vector<std::size_t> cuts_;  // cache of balanced_cuts; cleared by a rebuild or a restore
+  std::vector<std::pair<std::size_t, std::size_t>> cut_spans_;  // [part]: bodies its pairs touch
 };
 
 }  // namespace sheetflow
