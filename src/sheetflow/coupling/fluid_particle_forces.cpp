@@ -50,7 +50,13 @@ void FluidCoupling::derive_drag_constants() {
 
 void FluidCoupling::exchange(World& w, double t, double dt, int threads, const BodySplit* split) {
   prepare_exchange(w, t, dt, threads);
-  on_each_thread(threads, [&](const ThreadPart me) { exchange_part(w, t, dt, me, split); });
+  on_each_thread(threads, [&](const ThreadPart me) {
+    concentration_part(w, me, split);
+#pragma omp barrier
+#pragma omp single
+    sum_concentration();
+    forces_part(w, t, dt, me, split);
+  });
   finish_exchange(w);
 }
 
@@ -80,11 +86,33 @@ void FluidCoupling::prepare_exchange(World& w, double t, double dt, int threads)
   failure_ = nullptr;
 }
 
-bool FluidCoupling::exchange_part(World& w, double t, double dt, const ThreadPart& me, const BodySplit* split) {
+void FluidCoupling::concentration_part(const World& w, const ThreadPart& me, const BodySplit* split) {
+  const std::size_t n = column_.slabs(), nb = w.bodies.size();
+  add_slab_concentration(w, column_.dz(), s_.rule, part_begin(split, me, nb), part_end(split, me, nb),
+                         std::span<double>(part_c_.data() + me.index * n, n));
+}
+
+void FluidCoupling::sum_concentration() {
+  const std::size_t n = column_.slabs();
+  auto c = column_.concentration();
+  sum_parts(raw_c_, part_c_);
+  for (std::size_t k = 0; k < n; ++k) {
+    c[k] = std::min(raw_c_[k], s_.concentration_cap);
+    correction_[k] = concentration_correction(c[k]);
+  }
+}
+
+void FluidCoupling::sum_parts(std::vector<double>& into, const std::vector<double>& part) const {
+  const std::size_t n = into.size();
+  std::fill(into.begin(), into.end(), 0.0);
+  for (std::size_t p = 0; p < parts_; ++p)
+    for (std::size_t k = 0; k < n; ++k) into[k] += part[p * n + k];
+}
+
+bool FluidCoupling::forces_part(World& w, double t, double dt, const ThreadPart& me, const BodySplit* split) {
   Bodies& b = w.bodies;
   const std::size_t n = column_.slabs();
   const double dz = column_.dz();
-  auto c = column_.concentration();
   const double rho = column_.settings().density_kg_per_m3;
   const double cm = s_.added_mass_coefficient;
   const double inv_area = 1.0 / w.box.plan_area();
@@ -140,24 +168,7 @@ bool FluidCoupling::exchange_part(World& w, double t, double dt, const ThreadPar
       if (!std::isfinite(b.force[i].x) && bad == b.size()) bad = i;
     }
   };
-  const auto sum_parts = [&](std::vector<double>& into, const std::vector<double>& part) {
-    std::fill(into.begin(), into.end(), 0.0);
-    for (std::size_t p = 0; p < parts_; ++p)
-      for (std::size_t k = 0; k < n; ++k) into[k] += part[p * n + k];
-  };
-
   const std::size_t i0 = part_begin(split, me, b.size()), i1 = part_end(split, me, b.size()), off = me.index * n;
-  // The slab concentrations (and c*), summed over the parts in thread order.
-  add_slab_concentration(w, dz, s_.rule, i0, i1, std::span<double>(part_c_.data() + off, n));
-#pragma omp barrier
-#pragma omp single
-  {
-    sum_parts(raw_c_, part_c_);
-    for (std::size_t k = 0; k < n; ++k) {
-      c[k] = std::min(raw_c_[k], s_.concentration_cap);
-      correction_[k] = concentration_correction(c[k]);
-    }
-  }
   first_pass(i0, i1, part_source_.data() + off, part_inertia_.data() + off, part_drag_.data() + off,
              interpolate ? part_inertia_up_.data() + off : nullptr, interpolate ? part_drag_up_.data() + off : nullptr);
 #pragma omp barrier

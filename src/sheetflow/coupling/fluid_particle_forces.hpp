@@ -48,12 +48,16 @@ class FluidCoupling {
   // drag the fluid as obstacles. threads: OpenMP threads over the bodies, in the parts of `split` (the
   // integrator's) if given, else an even cut.
   void exchange(World& w, double t_s, double dt_s, int threads = 1, const BodySplit* split = nullptr);
-  // exchange() in three parts, for a step that runs in its own parallel region: prepare_exchange on one
-  // thread before the region (throws on a bad state), exchange_part on every thread of the team (`threads`
-  // of them: it holds barriers; false if the fluid solve failed or a body of this part got a non-finite force),
-  // finish_exchange on one thread after it (throws what the parts found).
+  // exchange() in parts, for a step that runs in its own parallel region: prepare_exchange on one thread
+  // before the region (throws on a bad state); concentration_part on every thread of the team (`threads` of
+  // them; it needs the bodies' new positions only, not their forces); after a barrier, sum_concentration on
+  // one thread; forces_part on every thread once the sum is in (it holds barriers; false if the fluid solve
+  // failed or a body of this part got a non-finite force); finish_exchange on one thread after the region
+  // (throws what the parts found). The slab sums are added in thread order whatever the schedule.
   void prepare_exchange(World& w, double t_s, double dt_s, int threads);
-  bool exchange_part(World& w, double t_s, double dt_s, const ThreadPart& me, const BodySplit* split);
+  void concentration_part(const World& w, const ThreadPart& me, const BodySplit* split);
+  void sum_concentration();
+  bool forces_part(World& w, double t_s, double dt_s, const ThreadPart& me, const BodySplit* split);
   void finish_exchange(const World& w);
 
   // Still water until t_s, then the free stream from its own t = 0 (a bed settles before the wave).
@@ -71,6 +75,8 @@ class FluidCoupling {
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
   // drag_of_ from d_n_ (after attach, and after a checkpoint restores d_n_).
   void derive_drag_constants();
+  // into = the per-thread slab sums `part` ([thread][slab]) added in thread order.
+  void sum_parts(std::vector<double>& into, const std::vector<double>& part) const;
   // The two passes of exchange() for FluidVelocityAtGrain::interpolated (coupling/interpolated_exchange.cpp).
   void first_pass_interpolated(World& w, std::size_t i0, std::size_t i1, double* source, double* inertia,
                                double* drag, double* inertia_up, double* drag_up);

@@ -93,6 +93,9 @@ void Simulation::step_in_one_region() {
     if (balls && list_.moved_beyond_half_skin(world_, ball_part_begin(&body_split_, me, nb),
                                               ball_part_end(&body_split_, me, nb)))
       moved.store(true, std::memory_order_relaxed);
+    // The slab concentrations depend on the new positions only: summed here, by the first thread while the
+    // others go on to the contacts, whose barrier comes before the fluid forces read them.
+    if (fluid_) fluid_->concentration_part(world_, me, &body_split_);
 #pragma omp barrier
     if (moved.load(std::memory_order_relaxed)) {
 #pragma omp single
@@ -101,6 +104,7 @@ void Simulation::step_in_one_region() {
         list_.balanced_cuts(world_, static_cast<std::size_t>(threads));
       }
     }
+    if (fluid_ && me.index == 0) fluid_->sum_concentration();
     start_forces_with_gravity_range(world_, i0, i1);
     if (balls)
       std::visit(
@@ -113,10 +117,14 @@ void Simulation::step_in_one_region() {
                                                   contact_scratch_, *cuts, me, &body_split_);
           },
           law_);
+    else if (fluid_) {
+#pragma omp barrier
+      // No contacts, so no barrier of theirs: the fluid forces wait here for the concentrations.
+    }
     // The fluid's passes read and write this thread's bodies only, between its own barriers.
     // A part whose fluid forces failed is not kicked: finish_exchange throws, as exchange() would have before
     // the kick.
-    const bool kick_part = !fluid_ || fluid_->exchange_part(world_, t, dt, me, &body_split_);
+    const bool kick_part = !fluid_ || fluid_->forces_part(world_, t, dt, me, &body_split_);
     if (kick_part) kick_range(world_.bodies, 0.5 * dt, /*refresh_angular_velocity=*/true, i0, i1);
   }
   if (balls) stats_ = detail::merged_contact_stats(contact_scratch_);
