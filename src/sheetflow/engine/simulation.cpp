@@ -35,17 +35,10 @@ void Simulation::plan_body_split() { body_split_.plan(world_.bodies, static_cast
 void Simulation::compute_forces(double step_dt, double t) {
   start_forces_with_gravity(world_, options_.threads, &body_split_);
   if (has_balls())
-    stats_ = std::visit(
-      [&](const auto& law) {
-        // Rolling resistance only with the linear law (the case reader refuses it with the Hertz law).
-        if constexpr (std::is_same_v<std::decay_t<decltype(law)>, LinearSpringDashpot>)
-          if (rolling_)
-            return add_contact_forces<true>(world_, list_, wall_history_, law, options_.contact, step_dt,
-                                            &contact_scratch_, options_.threads, &body_split_);
-        return add_contact_forces(world_, list_, wall_history_, law, options_.contact, step_dt, &contact_scratch_,
-                                  options_.threads, &body_split_);
-      },
-      law_);
+    stats_ = with_contact_law([&]<bool Rolling>(const auto& law) {
+      return add_contact_forces<Rolling>(world_, list_, wall_history_, law, options_.contact, step_dt,
+                                         &contact_scratch_, options_.threads, &body_split_);
+    });
   // Last: the fluid's reaction needs each body's other forces; the fluid advances here in a step.
   if (fluid_) fluid_->exchange(world_, t, step_dt, options_.threads, &body_split_);
 }
@@ -107,16 +100,10 @@ void Simulation::step_in_one_region() {
     if (fluid_ && me.index == 0) fluid_->sum_concentration();
     start_forces_with_gravity_range(world_, i0, i1);
     if (balls)
-      std::visit(
-          [&](const auto& law) {
-            if constexpr (std::is_same_v<std::decay_t<decltype(law)>, LinearSpringDashpot>)
-              if (rolling_)
-                return detail::threaded_contacts_part<true>(world_, list_, wall_history_, law, options_.contact, dt,
-                                                            contact_scratch_, *cuts, me, &body_split_);
-            detail::threaded_contacts_part<false>(world_, list_, wall_history_, law, options_.contact, dt,
-                                                  contact_scratch_, *cuts, me, &body_split_);
-          },
-          law_);
+      with_contact_law([&]<bool Rolling>(const auto& law) {
+        detail::threaded_contacts_part<Rolling>(world_, list_, wall_history_, law, options_.contact, dt,
+                                                contact_scratch_, *cuts, me, &body_split_);
+      });
     else if (fluid_) {
 #pragma omp barrier
       // No contacts, so no barrier of theirs: the fluid forces wait here for the concentrations.

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <variant>
 
 #include "sheetflow/contact/contact_forces.hpp"
@@ -72,6 +73,18 @@ class Simulation {
   void compute_forces(double step_dt, double t_s);
   // step() with threads > 1 and one_region_per_step.
   void step_in_one_region();
+  // f.template operator()<Rolling>(law) with the case's law, once per call (never per contact); Rolling only with
+  // the linear law (the case reader refuses rolling resistance with the Hertz law).
+  template <class F>
+  decltype(auto) with_contact_law(F&& f) const {
+    return std::visit(
+        [&](const auto& law) -> decltype(auto) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(law)>, LinearSpringDashpot>)
+            if (rolling_) return f.template operator()<true>(law);
+          return f.template operator()<false>(law);
+        },
+        law_);
+  }
   // Cuts the bodies between the threads by mobile count (again after the world was edited or restored).
   void plan_body_split();
 
