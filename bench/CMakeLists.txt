@@ -16,3 +16,7 @@ target_link_libraries(sheetflow_compare_bed PRIVATE sheetflow_core sheetflow_war
 # The King case's step against body order and threads (docs/PERFORMANCE.md, "Threads on the King bed").
 add_executable(sheetflow_king_order ${CMAKE_CURRENT_SOURCE_DIR}/compare/king_order.cpp)
 target_link_libraries(sheetflow_king_order PRIVATE sheetflow_core sheetflow_warnings)
+
+# The fixed cost of an OpenMP region and of a barrier (docs/PERFORMANCE.md, session 17).
+add_executable(sheetflow_omp_sync_cost ${CMAKE_CURRENT_SOURCE_DIR}/compare/omp_sync_cost.cpp)
+target_link_libraries(sheetflow_omp_sync_cost PRIVATE sheetflow_warnings OpenMP::OpenMP_CXX)
