@@ -149,9 +149,9 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details, the friction calibration, two
-  // slab-resolution sweeps, Slurm's tiny one
-  ASSERT_EQ(example_sweeps().size(), 9u);
+  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details, the friction calibration, the
+  // protocol comparison, two slab-resolution sweeps, Slurm's tiny one
+  ASSERT_EQ(example_sweeps().size(), 10u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -268,6 +268,27 @@ TEST(Examples, TheSetupAndSensitivitySweepsCompareWithTheFigure3SweepsCases) {
     ++compared;
   }
   EXPECT_EQ(compared, 70u);
+}
+
+TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThePlainClimb) {
+  const SweepPlan f3 = example_sweep("figure3.sweep.toml");
+  std::size_t compared = 0;
+  for (auto [name, c] : sweep_cases("critical_angle_protocol.sweep.toml", 15u)) {
+    EXPECT_EQ(c.critical_angle->coarse_step_deg, 1.0) << name;
+    EXPECT_EQ(c.critical_angle->repose_step_deg, 0.0) << name;
+    const auto twin = std::find_if(f3.cases.begin(), f3.cases.end(), [&](const SweepCase& k) { return k.name == name; });
+    ASSERT_NE(twin, f3.cases.end()) << name << ": the plain reference has the same name in the figure-3 sweep";
+    const CaseSpec f = read_case_text(twin->case_toml, twin->name);
+    EXPECT_EQ(f.critical_angle->coarse_step_deg, 0.0) << twin->name;
+    c.critical_angle->coarse_step_deg = f.critical_angle->coarse_step_deg;
+    c.critical_angle->repose_step_deg = f.critical_angle->repose_step_deg;
+    c.critical_angle->slip_displacement = f.critical_angle->slip_displacement;
+    c.title = f.title;
+    c.output.directory = f.output.directory;
+    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against the figure-3 sweep's " << twin->name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 15u);
 }
 
 TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {

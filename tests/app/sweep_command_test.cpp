@@ -234,6 +234,26 @@ TEST(Sweep, CollectRebuildsTheTableFromTheCaseFoldersAndTheFolderStandsForItsSwe
   EXPECT_EQ(read_text(tmp.path() / "out" / "sweep.csv"), table);
 }
 
+TEST(Sweep, OnlyRunsTheNamedCasesAndTheRestRunLaterGiveTheWholeSweepsTable) {
+  TempFolder tmp;
+  write_friction_sweep(tmp.path(), "0.01");
+  ASSERT_EQ(sheetflow_in(tmp.path(), "sweep s.sweep.toml -o whole -q").exit_code, 0);
+  // Cases friction0.3_seed1, friction0.3_seed2, friction0.6_seed1, friction0.6_seed2.
+  RunResult r = sheetflow_in(tmp.path(), "sweep s.sweep.toml -o part --only 'friction0.3_*' friction0.6_seed2");
+  ASSERT_EQ(r.exit_code, 0) << "the cases asked for all finished: " << r.err;
+  EXPECT_NE(r.err.find("0 done, 3 to run, 1 left out by --only"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("3 of 4 cases done, 1 not started"), std::string::npos) << r.out;
+  EXPECT_EQ(state_of(tmp.path() / "part" / "cases" / "friction0.6_seed1"), "");
+  r = sheetflow_in(tmp.path(), "sweep part --only nosuchcase");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--only nosuchcase: no case of part has that name (see the names with --list)"),
+            std::string::npos)
+      << r.err;
+  r = sheetflow_in(tmp.path(), "sweep part -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_text(tmp.path() / "part" / "sweep.csv"), read_text(tmp.path() / "whole" / "sweep.csv"));
+}
+
 TEST(Sweep, AFolderHoldingOtherCasesOfTheSameNamesIsRefusedBeforeAnythingRuns) {
   TempFolder tmp;
   write_friction_sweep(tmp.path(), "0.01", "");

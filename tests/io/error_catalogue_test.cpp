@@ -551,7 +551,8 @@ TEST(ErrorCatalogue, CriticalAngleValuesOutOfRangeAreRefusedNamingTheKey) {
        "stricter criterion than the run's)"},
       {angle("coarse_step_deg = 1.0\nslip_displacement = 0.05\n"),
        "case.toml:6: `critical_angle.slip_displacement`: applies only to the plain protocol (coarse_step_deg = 0): a "
-       "bracketing run's holds depend on its criterion; remove it or set coarse_step_deg = 0"},
+       "bracketing run's holds depend on its criterion; remove it, set it to failure_displacement, or set "
+       "coarse_step_deg = 0"},
       {angle("repose_step_deg = -1\n"),
        "case.toml:5: `critical_angle.repose_step_deg`: must be >= 0 degrees (0: no repose measurement)"},
       {angle("rest_speed = 0.2\n"),

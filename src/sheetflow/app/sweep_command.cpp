@@ -1,6 +1,7 @@
 // `sheetflow sweep SWEEP.toml`: a base case and the parameters to vary, expanded into named cases, each run in
 // its own folder by a worker on this machine or on any rank of an MPI job, and collected into sweep.csv.
 #include <fcntl.h>
+#include <fnmatch.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -31,6 +32,7 @@ namespace fs = std::filesystem;
 struct SweepArgs {
   std::string sweep, output;
   std::optional<unsigned> workers;
+  std::vector<std::string> only;  // case names or shell patterns (gamma0pi_seed*): run just these
   bool collect = false, retry_failed = false, list = false, quiet = false;
 };
 
@@ -116,9 +118,28 @@ struct Counts {
   std::size_t done = 0, failed = 0, unfinished = 0, pending = 0;
 };
 
-Counts count(const Sweep& s) {
+bool selected(const std::vector<std::string>& only, const std::string& name) {
+  if (only.empty()) return true;
+  for (const std::string& pattern : only)
+    if (::fnmatch(pattern.c_str(), name.c_str(), 0) == 0) return true;
+  return false;
+}
+
+// --only: every pattern must name at least one case (a typo would otherwise run nothing, silently).
+void check_selection(const Sweep& s, const std::vector<std::string>& only) {
+  for (const std::string& pattern : only) {
+    bool any = false;
+    for (const SweepCase& c : s.plan.cases) any = any || selected({pattern}, c.name);
+    if (!any)
+      throw std::runtime_error("--only " + pattern + ": no case of " + s.dir.string() +
+                               " has that name (see the names with --list)");
+  }
+}
+
+Counts count(const Sweep& s, const std::vector<std::string>& only = {}) {
   Counts n;
   for (const SweepCase& c : s.plan.cases) {
+    if (!selected(only, c.name)) continue;
     const CaseState st = case_state(case_folder(s.dir, c.name), s.plan.settings.command);
     if (st == CaseState::done)
       ++n.done;
@@ -164,12 +185,17 @@ std::optional<std::vector<std::size_t>> prepare(const SweepArgs& a, const Sweep&
     std::cout << s.dir.string() << "/sweep.csv: " << counts_text(count(s), s.plan.cases.size()) << "\n";
     return std::nullopt;
   }
+  check_selection(s, a.only);
   fs::create_directories(s.dir / "cases");
   lock = lock_folder(s.dir);
   write_folders(s);
   std::vector<std::size_t> todo;
-  std::size_t done = 0, failed = 0;
+  std::size_t done = 0, failed = 0, skipped = 0;
   for (std::size_t i = 0; i < s.plan.cases.size(); ++i) {
+    if (!selected(a.only, s.plan.cases[i].name)) {
+      ++skipped;
+      continue;
+    }
     const fs::path dir = case_folder(s.dir, s.plan.cases[i].name);
     const CaseState st = case_state(dir, s.plan.settings.command);
     if (st == CaseState::done) {
@@ -191,6 +217,7 @@ std::optional<std::vector<std::size_t>> prepare(const SweepArgs& a, const Sweep&
     std::fprintf(stderr, "sweep: %zu cases of `sheetflow %s`: %zu done, %zu to run", s.plan.cases.size(),
                  s.plan.settings.command.c_str(), done, todo.size());
     if (failed) std::fprintf(stderr, ", %zu failed earlier (kept; --retry-failed runs them again)", failed);
+    if (skipped) std::fprintf(stderr, ", %zu left out by --only", skipped);
     std::fprintf(stderr, "; %d rank(s) x %u worker(s); output %s\n", ranks.size(), s.plan.settings.workers,
                  s.dir.string().c_str());
   }
@@ -241,8 +268,8 @@ int sweep(const SweepArgs& a) {
   if (ranks.rank() != 0) return outcome.stop_signal ? 128 + outcome.stop_signal : 0;
 
   collect(s);
-  const Counts n = count(s);
-  std::cout << s.dir.string() << "/sweep.csv: " << counts_text(n, s.plan.cases.size()) << "\n";
+  std::cout << s.dir.string() << "/sweep.csv: " << counts_text(count(s), s.plan.cases.size()) << "\n";
+  const Counts n = count(s, a.only);  // the exit status is of the cases asked for
   if (lock >= 0) ::close(lock);
   if (outcome.stop_signal) {
     std::cerr << "sheetflow: sweep stopped by signal " << outcome.stop_signal
@@ -274,6 +301,9 @@ void add_sweep_command(CLI::App& cli) {
   sub->add_option("-w,--workers", args->workers,
                   "Cases each sweep process runs at once (overrides `workers`; per rank under MPI)")
       ->check(CLI::Range(1u, 1024u));
+  sub->add_option("--only", args->only,
+                  "Run only these cases: names or shell patterns (quoted), e.g. --only 'gamma0pi_seed*' gamma1pi_seed2; "
+                  "the others are left as they are");
   sub->add_flag("--collect", args->collect, "Only rebuild sweep.csv from the case folders, running nothing");
   sub->add_flag("--retry-failed", args->retry_failed,
                 "Run the cases that failed before again (default: kept as failed)");

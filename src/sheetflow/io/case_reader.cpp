@@ -308,10 +308,13 @@ void read_critical_angle(TomlTableReader& t, CaseSpec& c) {
   a.start_deg = t.number("start_deg", a.start_deg);
   a.max_deg = t.number("max_deg", a.max_deg);
   a.failure_displacement = t.number("failure_displacement", a.failure_displacement);
-  if (!a.plain_protocol())
-    t.forbid("slip_displacement", "applies only to the plain protocol (coarse_step_deg = 0): a bracketing run's "
-                                  "holds depend on its criterion; remove it or set coarse_step_deg = 0");
-  a.slip_displacement = t.number("slip_displacement", std::min(a.slip_displacement, a.failure_displacement));
+  // A bracketing run's holds depend on its criterion, so no stricter one can be read from them; the run's own
+  // (slip_displacement = failure_displacement) is accepted, so that a sweep can turn a plain base case into one.
+  const std::optional<double> slip = t.number("slip_displacement");
+  t.require(a.plain_protocol() || !slip || *slip == a.failure_displacement, "slip_displacement",
+            "applies only to the plain protocol (coarse_step_deg = 0): a bracketing run's holds depend on its "
+            "criterion; remove it, set it to failure_displacement, or set coarse_step_deg = 0");
+  a.slip_displacement = slip.value_or(std::min(a.slip_displacement, a.failure_displacement));
   a.repose_step_deg = t.number("repose_step_deg", a.repose_step_deg);
   a.rest_speed = t.number("rest_speed", a.rest_speed);
   a.end_hold_at_rest = t.boolean("end_hold_at_rest").value_or(a.end_hold_at_rest);
