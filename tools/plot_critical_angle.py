@@ -126,7 +126,7 @@ def main():
         sys.exit(f"plot_critical_angle.py: {run} holds no critical_angle.csv and no finished repeat in repeats/ "
                  "or sweep.csv")
     shapes = sorted({(float(r["r2_over_r1"]), float(r["gamma2_rad"])) for r in rows})
-    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.55, 4.0))
+    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.55, 5.1))
     series, spheres, unfailed = {}, None, 0
     for ratio, gamma in shapes:
         sel = rows[(rows["r2_over_r1"] == ratio) & (rows["gamma2_rad"] == gamma)]
@@ -180,8 +180,9 @@ def main():
     lo, hi = ax.get_xlim()
     ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, 0.8807) - 0.01)  # inverted: spheres (1) on the left
     ylo, yhi = ax.get_ylim()
-    ax.set_ylim(ylo - 0.05 * (yhi - ylo), yhi + 0.35 * (yhi - ylo))  # room for the legend above
-    ax.legend(loc="upper left", fontsize=7, ncol=1)
+    ax.set_ylim(ylo - 0.05 * (yhi - ylo), yhi + 0.05 * (yhi - ylo))
+    # Below the axes, where it hides no point.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7, ncol=1, frameon=False)
     # The shapes' gamma2 on a top axis (one R2/R1 series; with several, the legend tells them apart).
     if len(series) == 1:
         pts = next(iter(series.values()))
