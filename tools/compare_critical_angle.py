@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compares the critical angles of two critical-angle run folders seed by seed (e.g. the plain protocol
 against a faster one), using each folder's finished repeats (repeats/*.csv), and prints a Markdown table:
-per shape and seed both angles and their difference, then per shape n, mean and sd of each, and the holds of
+per shape and seed both angles and their difference, then per shape n, mean and sd of each, of the paired
+differences and how many pairs agree within 0.2°, and the holds of
 each climb (every hold up to the failure, the angle of repose left out) with their ratio: the speed-up of B.
 A folder may be a run folder or a sweep folder (its cases/*/repeats/*.csv).
 
@@ -37,6 +38,13 @@ def repeats(run):
     return rows, climbs
 
 
+def fmt(x, sign=""):
+    """mean ± sd of x (the value alone for one, – for none), one decimal."""
+    if not x:
+        return "–"
+    return f"{statistics.mean(x):{sign}.1f} ± {statistics.stdev(x):.1f}" if len(x) > 1 else f"{x[0]:{sign}.1f}"
+
+
 def main():
     args = sys.argv[1:]
     if len(args) < 2 or len(args) % 2:
@@ -56,20 +64,21 @@ def main():
             fa = f"{ra:.1f}" if ra is not None else "–"
             fb = f"{rb:.1f}" if rb is not None else "–"
             print(f"| {key[0]:g}, {key[1]:g} | {key[2]} | {fa} | {fb} | {d} |")
-            s = per_shape.setdefault(key[:2], ([], []))
+            s = per_shape.setdefault(key[:2], ([], [], []))
             if ra is not None:
                 s[0].append(ra)
             if rb is not None:
                 s[1].append(rb)
+            if ra is not None and rb is not None:
+                s[2].append(rb - ra)
     print()
-    print("| shape (R2/R1, γ2/π) | n A | mean ± sd A (°) | n B | mean ± sd B (°) |")
-    print("|---|---|---|---|---|")
-    for key, (xa, xb) in sorted(per_shape.items()):
-        def fmt(x):
-            if not x:
-                return "–"
-            return f"{statistics.mean(x):.1f} ± {statistics.stdev(x):.1f}" if len(x) > 1 else f"{x[0]:.1f}"
-        print(f"| {key[0]:g}, {key[1]:g} | {len(xa)} | {fmt(xa)} | {len(xb)} | {fmt(xb)} |")
+    print("| shape (R2/R1, γ2/π) | n A | mean ± sd A (°) | n B | mean ± sd B (°) | pairs | B − A, mean ± sd (°) "
+          "| pairs within 0.2° |")
+    print("|---|---|---|---|---|---|---|---|")
+    for key, (xa, xb, d) in sorted(per_shape.items()):
+        within = sum(1 for x in d if abs(x) <= 0.2 + 1e-9)
+        print(f"| {key[0]:g}, {key[1]:g} | {len(xa)} | {fmt(xa)} | {len(xb)} | {fmt(xb)} | {len(d)} | {fmt(d, '+')} "
+              f"| {within if d else '–'} |")
     if holds_b:
         print()
         print(f"Climb holds over the repeats in both: A {holds_a}, B {holds_b}: B is {holds_a / holds_b:.2f}x faster")

@@ -1,6 +1,7 @@
 """tools/compare_critical_angle.py: the repeats of a run folder and of a sweep folder (cases/*/repeats), and the
 holds of each climb (bracket and refine, the angle of repose left out) that its speed-up counts."""
 import os
+import subprocess
 import sys
 import tempfile
 import unittest
@@ -40,6 +41,19 @@ class Repeats(unittest.TestCase):
             write_repeat(os.path.join(d, "repeats"), "s2", 2, 30.0, ["refine"])
             os.remove(os.path.join(d, "repeats", "s2.holds.csv"))
             self.assertEqual(cca.repeats(d)[1], {(0.5, 0.0, 2): None})
+
+
+class Summary(unittest.TestCase):
+    def test_the_paired_differences_count_the_seeds_that_agree_within_two_tenths_of_a_degree(self):
+        with tempfile.TemporaryDirectory() as d:
+            for seed, (a, b) in enumerate([(25.5, 25.6), (28.4, 28.4), (26.0, 27.0)], start=1):
+                write_repeat(os.path.join(d, "a", "repeats"), f"s{seed}", seed, a, ["refine"] * 10 + ["repose"] * 4)
+                write_repeat(os.path.join(d, "b", "repeats"), f"s{seed}", seed, b, ["bracket"] * 2)
+            tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "compare_critical_angle.py")
+            out = subprocess.run([sys.executable, tool, os.path.join(d, "a"), os.path.join(d, "b")],
+                                 capture_output=True, text=True, check=True).stdout
+            self.assertIn("| 0.5, 0 | 3 | 26.6 ± 1.6 | 3 | 27.0 ± 1.4 | 3 | +0.4 ± 0.6 | 2 |", out)  # differences 0.1, 0, 1.0: sd 0.55
+            self.assertIn("A 30, B 6: B is 5.00x faster", out)
 
 
 if __name__ == "__main__":
