@@ -26,7 +26,8 @@ def climb_holds(path):
 
 def repeats(run):
     rows, climbs = {}, {}
-    paths = glob.glob(os.path.join(run, "repeats", "*.csv")) + glob.glob(os.path.join(run, "cases", "*", "repeats", "*.csv"))
+    paths = (glob.glob(os.path.join(run, "repeats", "*.csv"))
+             + glob.glob(os.path.join(run, "cases", "*", "repeats", "*.csv")))
     for path in paths:
         if path.endswith(".holds.csv"):
             continue
@@ -72,8 +73,8 @@ def main():
             if ra is not None and rb is not None:
                 s[2].append(rb - ra)
     print()
-    print("| shape (R2/R1, γ2/π) | n A | mean ± sd A (°) | n B | mean ± sd B (°) | pairs | B − A, mean ± sd (°) "
-          "| pairs within 0.2° |")
+    print("| shape (R2/R1, γ2/π) | n A | mean ± sd A (°) | n B | mean ± sd B (°) | pairs "
+          "| B − A, mean ± sd (°) | pairs within 0.2° |")
     print("|---|---|---|---|---|---|---|---|")
     for key, (xa, xb, d) in sorted(per_shape.items()):
         within = sum(1 for x in d if abs(x) <= 0.2 + 1e-9)

@@ -276,7 +276,8 @@ TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThe
   for (auto [name, c] : sweep_cases("critical_angle_protocol.sweep.toml", 15u)) {
     EXPECT_EQ(c.critical_angle->coarse_step_deg, 1.0) << name;
     EXPECT_EQ(c.critical_angle->repose_step_deg, 0.0) << name;
-    const auto twin = std::find_if(f3.cases.begin(), f3.cases.end(), [&](const SweepCase& k) { return k.name == name; });
+    const auto twin =
+        std::find_if(f3.cases.begin(), f3.cases.end(), [&](const SweepCase& k) { return k.name == name; });
     ASSERT_NE(twin, f3.cases.end()) << name << ": the plain reference has the same name in the figure-3 sweep";
     const CaseSpec f = read_case_text(twin->case_toml, twin->name);
     EXPECT_EQ(f.critical_angle->coarse_step_deg, 0.0) << twin->name;

@@ -52,7 +52,8 @@ class Summary(unittest.TestCase):
             tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "compare_critical_angle.py")
             out = subprocess.run([sys.executable, tool, os.path.join(d, "a"), os.path.join(d, "b")],
                                  capture_output=True, text=True, check=True).stdout
-            self.assertIn("| 0.5, 0 | 3 | 26.6 ± 1.6 | 3 | 27.0 ± 1.4 | 3 | +0.4 ± 0.6 | 2 |", out)  # differences 0.1, 0, 1.0: sd 0.55
+            # differences 0.1, 0, 1.0: mean 0.37, sd 0.55; two within 0.2
+            self.assertIn("| 0.5, 0 | 3 | 26.6 ± 1.6 | 3 | 27.0 ± 1.4 | 3 | +0.4 ± 0.6 | 2 |", out)
             self.assertIn("A 30, B 6: B is 5.00x faster", out)
 
 

@@ -302,7 +302,8 @@ void add_sweep_command(CLI::App& cli) {
                   "Cases each sweep process runs at once (overrides `workers`; per rank under MPI)")
       ->check(CLI::Range(1u, 1024u));
   sub->add_option("--only", args->only,
-                  "Run only these cases: names or shell patterns (quoted), e.g. --only 'gamma0pi_seed*' gamma1pi_seed2; "
+                  "Run only these cases: names or shell patterns (quoted), e.g. --only 'gamma0pi_seed*' "
+                  "gamma1pi_seed2; "
                   "the others are left as they are");
   sub->add_flag("--collect", args->collect, "Only rebuild sweep.csv from the case folders, running nothing");
   sub->add_flag("--retry-failed", args->retry_failed,
