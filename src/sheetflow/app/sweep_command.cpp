@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -118,18 +119,19 @@ struct Counts {
   std::size_t done = 0, failed = 0, unfinished = 0, pending = 0;
 };
 
+bool matches(const std::string& pattern, const std::string& name) {
+  return ::fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+}
+
 bool selected(const std::vector<std::string>& only, const std::string& name) {
-  if (only.empty()) return true;
-  for (const std::string& pattern : only)
-    if (::fnmatch(pattern.c_str(), name.c_str(), 0) == 0) return true;
-  return false;
+  return only.empty() || std::any_of(only.begin(), only.end(), [&](const std::string& p) { return matches(p, name); });
 }
 
 // --only: every pattern must name at least one case (a typo would otherwise run nothing, silently).
 void check_selection(const Sweep& s, const std::vector<std::string>& only) {
   for (const std::string& pattern : only) {
-    bool any = false;
-    for (const SweepCase& c : s.plan.cases) any = any || selected({pattern}, c.name);
+    const bool any = std::any_of(s.plan.cases.begin(), s.plan.cases.end(),
+                                 [&](const SweepCase& c) { return matches(pattern, c.name); });
     if (!any)
       throw std::runtime_error("--only " + pattern + ": no case of " + s.dir.string() +
                                " has that name (see the names with --list)");
@@ -303,8 +305,7 @@ void add_sweep_command(CLI::App& cli) {
       ->check(CLI::Range(1u, 1024u));
   sub->add_option("--only", args->only,
                   "Run only these cases: names or shell patterns (quoted), e.g. --only 'gamma0pi_seed*' "
-                  "gamma1pi_seed2; "
-                  "the others are left as they are");
+                  "gamma1pi_seed2; the others are left as they are");
   sub->add_flag("--collect", args->collect, "Only rebuild sweep.csv from the case folders, running nothing");
   sub->add_flag("--retry-failed", args->retry_failed,
                 "Run the cases that failed before again (default: kept as failed)");
