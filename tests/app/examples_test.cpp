@@ -149,9 +149,9 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details, the friction calibration, the
-  // protocol comparison, two slab-resolution sweeps, Slurm's tiny one
-  ASSERT_EQ(example_sweeps().size(), 10u);
+  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity (by both protocols), the setup details, the friction
+  // calibration, the protocol comparison, two slab-resolution sweeps, Slurm's tiny one
+  ASSERT_EQ(example_sweeps().size(), 11u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -290,6 +290,35 @@ TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThe
     ++compared;
   }
   EXPECT_EQ(compared, 15u);
+}
+
+// The fast protocol's sensitivities: the plain sensitivity sweep's 40 settings, each case the protocol sweep's
+// case of its shape and seed (the bracketed reference) with its one setting changed.
+TEST(Examples, TheBracketedSensitivitySweepComparesWithTheProtocolSweepsCases) {
+  const auto plain = sweep_cases("critical_angle_sensitivity.sweep.toml", 40u);
+  const auto references = sweep_cases("critical_angle_protocol.sweep.toml", 15u);
+  const auto bracketed = sweep_cases("critical_angle_sensitivity_bracket.sweep.toml", 40u);
+  ASSERT_EQ(bracketed.size(), plain.size());
+  for (std::size_t i = 0; i < bracketed.size(); ++i) {
+    auto [name, c] = bracketed[i];
+    const CaseSpec& p = plain[i].second;
+    EXPECT_EQ(name, plain[i].first) << "the same settings in the same order";
+    EXPECT_EQ(c.critical_angle->hold_s, p.critical_angle->hold_s) << name;
+    EXPECT_EQ(c.contact.hidden_cap_filter, p.contact.hidden_cap_filter) << name;
+    EXPECT_EQ(c.material.contact.rolling_friction, p.material.contact.rolling_friction) << name;
+    const auto twin = std::find_if(references.begin(), references.end(), [&](const auto& r) {
+      return r.second.seed == c.seed && r.second.critical_angle->gamma2_rad == c.critical_angle->gamma2_rad;
+    });
+    ASSERT_NE(twin, references.end()) << name << ": no protocol-sweep case of its shape and seed";
+    const CaseSpec& f = twin->second;
+    c.critical_angle->hold_s = f.critical_angle->hold_s;
+    c.critical_angle->min_hold_s = f.critical_angle->min_hold_s;
+    c.contact.hidden_cap_filter = f.contact.hidden_cap_filter;
+    c.material.contact.rolling_friction = f.material.contact.rolling_friction;
+    c.title = f.title;
+    c.output.directory = f.output.directory;
+    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against the protocol sweep's " << twin->first;
+  }
 }
 
 TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {
