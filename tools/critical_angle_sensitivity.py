@@ -2,7 +2,7 @@
 """The critical angle's sensitivity to each setting of a sensitivity sweep, against the reference sweep's cases of
 the same shape and seed (e.g. examples/critical_angle_sensitivity_bracket.sweep.toml against
 examples/critical_angle_protocol.sweep.toml). Reads both folders' sweep.csv (finished cases only) and prints a
-Markdown table, one row per setting: the shape, how many seeds have both runs, the setting's angle and the
+Markdown table, one row per setting and shape: how many seeds have both runs, the setting's angle and the
 reference's over those seeds (mean ± sd), and the paired difference with its standard error and t = mean / SE
 (|t| > 2.8 is p < 0.05 for 4 degrees of freedom, two-sided).
 
@@ -33,17 +33,17 @@ def spread(x):
 
 
 def sensitivities(reference_rows, rows, column="setting"):
-    """Per setting, in the order of first appearance: (setting, shape, pairs [(angle, reference angle)])."""
+    """Per setting and shape, in the order of first appearance: (setting, shape, pairs [(angle, reference angle)])."""
     reference = {shape_and_seed(r): float(r["critical_angle_deg"]) for r in reference_rows}
     out = {}
     for r in rows:
+        if column not in r:
+            sys.exit(f"the sweep has no column {column!r}; its columns: {', '.join(r)}")
         key = shape_and_seed(r)
-        entry = out.setdefault(r[column], (key[:2], []))
-        if entry[0] != key[:2]:
-            sys.exit(f"setting {r[column]!r} has cases of two shapes ({entry[0]} and {key[:2]})")
+        pairs = out.setdefault((r[column], key[:2]), [])
         if key in reference:
-            entry[1].append((float(r["critical_angle_deg"]), reference[key]))
-    return [(name, shape, pairs) for name, (shape, pairs) in out.items()]
+            pairs.append((float(r["critical_angle_deg"]), reference[key]))
+    return [(name, shape, pairs) for (name, shape), pairs in out.items()]
 
 
 def paired(pairs):
@@ -61,7 +61,8 @@ def main():
     if len(args) not in (2, 3):
         sys.exit(__doc__)
     column = args[2] if len(args) == 3 else "setting"
-    print("| setting | shape (R2/R1, γ2/π) | seeds | angle (°) | reference, same seeds (°) | difference (°) | SE (°) | t |")
+    print("| setting | shape (R2/R1, γ2/π) | seeds | angle (°) | reference, same seeds (°) | difference (°) "
+          "| SE (°) | t |")
     print("|---|---|---|---|---|---|---|---|")
     for name, (ratio, gamma), pairs in sensitivities(finished(args[0]), finished(args[1]), column):
         if not pairs:

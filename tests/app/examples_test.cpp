@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -149,9 +150,9 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity (by both protocols), the setup details, the friction
-  // calibration, the protocol comparison, two slab-resolution sweeps, Slurm's tiny one
-  ASSERT_EQ(example_sweeps().size(), 11u);
+  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details and the friction calibration (each
+  // by both protocols), the protocol comparison, two slab-resolution sweeps, Slurm's tiny one
+  ASSERT_EQ(example_sweeps().size(), 13u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -292,33 +293,67 @@ TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThe
   EXPECT_EQ(compared, 15u);
 }
 
-// The fast protocol's sensitivities: the plain sensitivity sweep's 40 settings, each case the protocol sweep's
-// case of its shape and seed (the bracketed reference) with its one setting changed.
-TEST(Examples, TheBracketedSensitivitySweepComparesWithTheProtocolSweepsCases) {
-  const auto plain = sweep_cases("critical_angle_sensitivity.sweep.toml", 40u);
+// The fast protocol's sensitivities, setup details and friction scan: each case is the protocol sweep's case of
+// its shape and seed (the bracketed reference) with its one setting changed, as the plain sweep's same-named case
+// is the figure-3 sweep's.
+void expect_bracketed_twins(const char* bracketed_file, const char* plain_file, std::size_t expected,
+                            const std::function<void(CaseSpec&, const CaseSpec&)>& put_back) {
+  const auto plain = sweep_cases(plain_file, expected);
   const auto references = sweep_cases("critical_angle_protocol.sweep.toml", 15u);
-  const auto bracketed = sweep_cases("critical_angle_sensitivity_bracket.sweep.toml", 40u);
+  const auto bracketed = sweep_cases(bracketed_file, expected);
   ASSERT_EQ(bracketed.size(), plain.size());
+  std::size_t compared = 0;
   for (std::size_t i = 0; i < bracketed.size(); ++i) {
     auto [name, c] = bracketed[i];
-    const CaseSpec& p = plain[i].second;
-    EXPECT_EQ(name, plain[i].first) << "the same settings in the same order";
-    EXPECT_EQ(c.critical_angle->hold_s, p.critical_angle->hold_s) << name;
-    EXPECT_EQ(c.contact.hidden_cap_filter, p.contact.hidden_cap_filter) << name;
-    EXPECT_EQ(c.material.contact.rolling_friction, p.material.contact.rolling_friction) << name;
+    CaseSpec p = plain[i].second;
+    EXPECT_EQ(name, plain[i].first) << bracketed_file << ": the plain sweep's settings in the same order";
+    EXPECT_EQ(c.critical_angle->coarse_step_deg, 1.0) << name;
+    EXPECT_EQ(c.critical_angle->repose_step_deg, 0.0) << name;
+    // The plain sweep's case but for the protocol.
+    p.critical_angle->coarse_step_deg = c.critical_angle->coarse_step_deg;
+    p.critical_angle->repose_step_deg = c.critical_angle->repose_step_deg;
+    p.critical_angle->slip_displacement = c.critical_angle->slip_displacement;
+    p.title = c.title;
+    p.output.directory = c.output.directory;
+    EXPECT_EQ(write_case_toml(c), write_case_toml(p)) << name << ": the plain sweep's case with the bracket";
+    if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
     const auto twin = std::find_if(references.begin(), references.end(), [&](const auto& r) {
       return r.second.seed == c.seed && r.second.critical_angle->gamma2_rad == c.critical_angle->gamma2_rad;
     });
     ASSERT_NE(twin, references.end()) << name << ": no protocol-sweep case of its shape and seed";
     const CaseSpec& f = twin->second;
-    c.critical_angle->hold_s = f.critical_angle->hold_s;
-    c.critical_angle->min_hold_s = f.critical_angle->min_hold_s;
-    c.contact.hidden_cap_filter = f.contact.hidden_cap_filter;
-    c.material.contact.rolling_friction = f.material.contact.rolling_friction;
+    put_back(c, f);
     c.title = f.title;
     c.output.directory = f.output.directory;
     EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against the protocol sweep's " << twin->first;
+    ++compared;
   }
+  EXPECT_GT(compared, 0u) << bracketed_file;
+}
+
+TEST(Examples, TheBracketedSensitivitySweepComparesWithTheProtocolSweepsCases) {
+  expect_bracketed_twins("critical_angle_sensitivity_bracket.sweep.toml", "critical_angle_sensitivity.sweep.toml", 40u,
+                         [](CaseSpec& c, const CaseSpec& f) {
+                           c.critical_angle->hold_s = f.critical_angle->hold_s;
+                           c.critical_angle->min_hold_s = f.critical_angle->min_hold_s;
+                           c.contact.hidden_cap_filter = f.contact.hidden_cap_filter;
+                           c.material.contact.rolling_friction = f.material.contact.rolling_friction;
+                         });
+}
+
+TEST(Examples, TheBracketedSetupAndFrictionSweepsCompareWithTheProtocolSweepsCases) {
+  expect_bracketed_twins("critical_angle_setup_bracket.sweep.toml", "critical_angle_setup.sweep.toml", 40u,
+                         [](CaseSpec& c, const CaseSpec& f) {
+                           c.grains[0].placement = f.grains[0].placement;
+                           c.grains[0].count = f.grains[0].count;
+                           c.domain.length_x_m = f.domain.length_x_m;
+                         });
+  expect_bracketed_twins("sphere_friction_bracket.sweep.toml", "sphere_friction.sweep.toml", 20u,
+                         [](CaseSpec& c, const CaseSpec& f) {
+                           EXPECT_NE(c.material.contact.friction, f.material.contact.friction)
+                               << "mu = 0.5 is the reference";
+                           c.material.contact.friction = f.material.contact.friction;
+                         });
 }
 
 TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {

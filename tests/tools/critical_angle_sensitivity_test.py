@@ -39,13 +39,21 @@ class Sensitivities(unittest.TestCase):
             self.assertIn("| hold2 | 0.5, 0.625 | 2 | 33.5 ± 2.1 | 32.0 ± 1.4 | +1.5 | 0.5 | +3.0 |", out)
             self.assertIn("| roll | 0.5, 0 | 1 | 29.0 | 26.0 | +3.0 | – | – |", out)
 
-    def test_a_setting_with_two_shapes_is_refused(self):
+    def test_a_setting_on_two_shapes_gives_a_row_per_shape(self):
+        with tempfile.TemporaryDirectory() as d:
+            ref = write_sweep(os.path.join(d, "ref"), [("g0_s1", "done", "", 1, 0.5, 0, 26.0),
+                                                       ("g8_s1", "done", "", 1, 0.5, 1, 35.0)])
+            sens = write_sweep(os.path.join(d, "sens"), [("a", "done", "deep", 1, 0.5, 0, 27.0),
+                                                          ("b", "done", "deep", 1, 0.5, 1, 36.5)])
+            got = cas.sensitivities(cas.finished(ref), cas.finished(sens))
+            self.assertEqual(got, [("deep", (0.5, 0.0), [(27.0, 26.0)]), ("deep", (0.5, 1.0), [(36.5, 35.0)])])
+
+    def test_a_missing_setting_column_is_named(self):
         with tempfile.TemporaryDirectory() as d:
             ref = write_sweep(os.path.join(d, "ref"), [("g0_s1", "done", "", 1, 0.5, 0, 26.0)])
-            sens = write_sweep(os.path.join(d, "sens"), [("a", "done", "x", 1, 0.5, 0, 26.0),
-                                                          ("b", "done", "x", 1, 0.5, 1, 36.0)])
-            with self.assertRaises(SystemExit):
-                cas.sensitivities(cas.finished(ref), cas.finished(sens))
+            with self.assertRaises(SystemExit) as e:
+                cas.sensitivities(cas.finished(ref), cas.finished(ref), "mu")
+            self.assertIn("no column 'mu'", str(e.exception.code))
 
 
 if __name__ == "__main__":
