@@ -4,7 +4,8 @@ the same shape and seed (e.g. examples/critical_angle_sensitivity_bracket.sweep.
 examples/critical_angle_protocol.sweep.toml). Reads both folders' sweep.csv (finished cases only) and prints a
 Markdown table, one row per setting and shape: how many seeds have both runs, the setting's angle and the
 reference's over those seeds (mean ± sd), and the paired difference with its standard error and t = mean / SE
-(|t| > 2.8 is p < 0.05 for 4 degrees of freedom, two-sided).
+(|t| > 2.8 is p < 0.05 for 4 degrees of freedom, two-sided; none when every seed differs alike, e.g. a setting
+that changed nothing: "0, every seed equal").
 
 Usage: python3 tools/critical_angle_sensitivity.py REFERENCE_SWEEP SENSITIVITY_SWEEP [COLUMN]
 COLUMN is the sensitivity sweep's column naming the setting ("setting" unless given).
@@ -53,7 +54,7 @@ def paired(pairs):
     if len(d) < 2:
         return mean, None, None
     se = statistics.stdev(d) / math.sqrt(len(d))
-    return mean, se, (mean / se if se > 0 else math.inf)
+    return mean, se, (mean / se if se > 0 else None)  # no t for differences that are all equal
 
 
 def main():
@@ -71,8 +72,12 @@ def main():
         mean, se, t = paired(pairs)
         se_text = "–" if se is None else f"{se:.1f}"
         t_text = "–" if t is None else f"{t:+.1f}"
+        if all(a == b for a, b in pairs):
+            mean_text = "0, every seed equal"
+        else:
+            mean_text = f"{mean:+.1f}"
         print(f"| {name} | {ratio:g}, {gamma:g} | {len(pairs)} | {spread([a for a, _ in pairs])} | "
-              f"{spread([b for _, b in pairs])} | {mean:+.1f} | {se_text} | {t_text} |")
+              f"{spread([b for _, b in pairs])} | {mean_text} | {se_text} | {t_text} |")
 
 
 if __name__ == "__main__":

@@ -39,6 +39,18 @@ class Sensitivities(unittest.TestCase):
             self.assertIn("| hold2 | 0.5, 0.625 | 2 | 33.5 ± 2.1 | 32.0 ± 1.4 | +1.5 | 0.5 | +3.0 |", out)
             self.assertIn("| roll | 0.5, 0 | 1 | 29.0 | 26.0 | +3.0 | – | – |", out)
 
+    def test_a_setting_that_changed_no_seed_says_so(self):
+        with tempfile.TemporaryDirectory() as d:
+            ref = write_sweep(os.path.join(d, "ref"), [("g_s1", "done", "", 1, 0.5, 0.625, 28.4),
+                                                       ("g_s2", "done", "", 2, 0.5, 0.625, 30.7)])
+            sens = write_sweep(os.path.join(d, "sens"), [("caps_s1", "done", "caps", 1, 0.5, 0.625, 28.4),
+                                                          ("caps_s2", "done", "caps", 2, 0.5, 0.625, 30.7)])
+            self.assertEqual(cas.paired([(28.4, 28.4), (30.7, 30.7)]), (0.0, 0.0, None))
+            tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
+            out = subprocess.run([sys.executable, tool, ref, sens], capture_output=True, text=True,
+                                 check=True).stdout
+            self.assertIn("| caps | 0.5, 0.625 | 2 | 29.5 ± 1.6 | 29.5 ± 1.6 | 0, every seed equal | 0.0 | – |", out)
+
     def test_a_setting_on_two_shapes_gives_a_row_per_shape(self):
         with tempfile.TemporaryDirectory() as d:
             ref = write_sweep(os.path.join(d, "ref"), [("g0_s1", "done", "", 1, 0.5, 0, 26.0),
