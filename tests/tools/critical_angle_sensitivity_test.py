@@ -49,7 +49,8 @@ class Sensitivities(unittest.TestCase):
             tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
             out = subprocess.run([sys.executable, tool, ref, sens], capture_output=True, text=True,
                                  check=True).stdout
-            self.assertIn("| caps | 0.5, 0.625 | 2 | 29.5 ± 1.6 | 29.5 ± 1.6 | 0, every seed equal | 0.0 | – |", out)
+            row = "| caps | 0.5, 0.625 | 2 | 29.5 ± 1.6 | 29.5 ± 1.6 | 0, every seed equal | 0.0 | – |"
+            self.assertIn(row, out)
 
     def test_a_setting_on_two_shapes_gives_a_row_per_shape(self):
         with tempfile.TemporaryDirectory() as d:
