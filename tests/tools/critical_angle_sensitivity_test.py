@@ -19,6 +19,13 @@ def write_sweep(folder, rows):
     return folder
 
 
+def table(reference, sensitivity):
+    """The tool's printed table for two sweep folders."""
+    tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
+    return subprocess.run([sys.executable, tool, reference, sensitivity], capture_output=True, text=True,
+                          check=True).stdout
+
+
 class Sensitivities(unittest.TestCase):
     def test_each_setting_is_paired_with_the_reference_of_its_shape_and_seed(self):
         with tempfile.TemporaryDirectory() as d:
@@ -32,9 +39,7 @@ class Sensitivities(unittest.TestCase):
             got = cas.sensitivities(cas.finished(ref), cas.finished(sens))
             self.assertEqual(got, [("hold2", (0.5, 0.625), [(32.0, 31.0), (35.0, 33.0)]),
                                    ("roll", (0.5, 0.0), [(29.0, 26.0)])])
-            tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
-            out = subprocess.run([sys.executable, tool, ref, sens], capture_output=True, text=True,
-                                 check=True).stdout
+            out = table(ref, sens)
             # differences 1 and 2: mean 1.5, sd 0.71, SE 0.5, t 3
             self.assertIn("| hold2 | 0.5, 0.625 | 2 | 33.5 ± 2.1 | 32.0 ± 1.4 | +1.5 | 0.5 | +3.0 |", out)
             self.assertIn("| roll | 0.5, 0 | 1 | 29.0 | 26.0 | +3.0 | – | – |", out)
@@ -46,9 +51,7 @@ class Sensitivities(unittest.TestCase):
             sens = write_sweep(os.path.join(d, "sens"), [("caps_s1", "done", "caps", 1, 0.5, 0.625, 28.4),
                                                           ("caps_s2", "done", "caps", 2, 0.5, 0.625, 30.7)])
             self.assertEqual(cas.paired([(28.4, 28.4), (30.7, 30.7)]), (0.0, 0.0, None))
-            tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
-            out = subprocess.run([sys.executable, tool, ref, sens], capture_output=True, text=True,
-                                 check=True).stdout
+            out = table(ref, sens)
             row = "| caps | 0.5, 0.625 | 2 | 29.5 ± 1.6 | 29.5 ± 1.6 | 0, every seed equal | 0.0 | – |"
             self.assertIn(row, out)
 
