@@ -19,6 +19,11 @@ def write_sweep(folder, rows):
     return folder
 
 
+def sweeps(d, reference_rows, sensitivity_rows):
+    """A reference and a sensitivity sweep folder in d."""
+    return (write_sweep(os.path.join(d, "ref"), reference_rows), write_sweep(os.path.join(d, "sens"), sensitivity_rows))
+
+
 def table(reference, sensitivity):
     """The tool's printed table for two sweep folders."""
     tool = os.path.join(os.path.dirname(__file__), "..", "..", "tools", "critical_angle_sensitivity.py")
@@ -46,10 +51,10 @@ class Sensitivities(unittest.TestCase):
 
     def test_a_setting_that_changed_no_seed_says_so(self):
         with tempfile.TemporaryDirectory() as d:
-            ref = write_sweep(os.path.join(d, "ref"), [("g_s1", "done", "", 1, 0.5, 0.625, 28.4),
-                                                       ("g_s2", "done", "", 2, 0.5, 0.625, 30.7)])
-            sens = write_sweep(os.path.join(d, "sens"), [("caps_s1", "done", "caps", 1, 0.5, 0.625, 28.4),
-                                                          ("caps_s2", "done", "caps", 2, 0.5, 0.625, 30.7)])
+            ref, sens = sweeps(d, [("g_s1", "done", "", 1, 0.5, 0.625, 28.4),
+                                   ("g_s2", "done", "", 2, 0.5, 0.625, 30.7)],
+                               [("caps_s1", "done", "caps", 1, 0.5, 0.625, 28.4),
+                                ("caps_s2", "done", "caps", 2, 0.5, 0.625, 30.7)])
             self.assertEqual(cas.paired([(28.4, 28.4), (30.7, 30.7)]), (0.0, 0.0, None))
             out = table(ref, sens)
             row = "| caps | 0.5, 0.625 | 2 | 29.5 ± 1.6 | 29.5 ± 1.6 | 0, every seed equal | 0.0 | – |"
@@ -57,10 +62,8 @@ class Sensitivities(unittest.TestCase):
 
     def test_a_setting_on_two_shapes_gives_a_row_per_shape(self):
         with tempfile.TemporaryDirectory() as d:
-            ref = write_sweep(os.path.join(d, "ref"), [("g0_s1", "done", "", 1, 0.5, 0, 26.0),
-                                                       ("g8_s1", "done", "", 1, 0.5, 1, 35.0)])
-            sens = write_sweep(os.path.join(d, "sens"), [("a", "done", "deep", 1, 0.5, 0, 27.0),
-                                                          ("b", "done", "deep", 1, 0.5, 1, 36.5)])
+            ref, sens = sweeps(d, [("g0_s1", "done", "", 1, 0.5, 0, 26.0), ("g8_s1", "done", "", 1, 0.5, 1, 35.0)],
+                               [("a", "done", "deep", 1, 0.5, 0, 27.0), ("b", "done", "deep", 1, 0.5, 1, 36.5)])
             got = cas.sensitivities(cas.finished(ref), cas.finished(sens))
             self.assertEqual(got, [("deep", (0.5, 0.0), [(27.0, 26.0)]), ("deep", (0.5, 1.0), [(36.5, 35.0)])])
 
