@@ -16,6 +16,8 @@ import os
 import statistics
 import sys
 
+from compare_critical_angle import fmt as spread  # mean ± sd, one decimal
+
 
 def finished(sweep):
     """The rows of the sweep's sweep.csv whose case is done and has a critical angle."""
@@ -26,11 +28,6 @@ def finished(sweep):
 
 def shape_and_seed(row):
     return float(row["r2_over_r1"]), float(row["gamma2_over_pi"]), int(row["seed"])
-
-
-def spread(x):
-    """mean ± sd, one decimal (the value alone for one)."""
-    return f"{statistics.mean(x):.1f} ± {statistics.stdev(x):.1f}" if len(x) > 1 else f"{x[0]:.1f}"
 
 
 def sensitivities(reference_rows, rows, column="setting"):
