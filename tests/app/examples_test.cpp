@@ -231,6 +231,31 @@ TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthOrTheFootprintOfTh
   }
 }
 
+// The one setting a sensitivity or setup case changes, put back to the reference's (`f`).
+void put_back_sensitivity(CaseSpec& c, const CaseSpec& f) {
+  c.critical_angle->hold_s = f.critical_angle->hold_s;
+  c.critical_angle->min_hold_s = f.critical_angle->min_hold_s;
+  c.contact.hidden_cap_filter = f.contact.hidden_cap_filter;
+  c.material.contact.rolling_friction = f.material.contact.rolling_friction;
+}
+void put_back_setup(CaseSpec& c, const CaseSpec& f) {
+  c.grains[0].placement = f.grains[0].placement;
+  c.grains[0].count = f.grains[0].count;
+  c.domain.length_x_m = f.domain.length_x_m;
+}
+// The tilt protocol of `like` (plain or bracket-and-refine) given to `c`.
+void take_protocol(CaseSpec& c, const CaseSpec& like) {
+  c.critical_angle->coarse_step_deg = like.critical_angle->coarse_step_deg;
+  c.critical_angle->repose_step_deg = like.critical_angle->repose_step_deg;
+  c.critical_angle->slip_displacement = like.critical_angle->slip_displacement;
+}
+// `c` is `f` but for its title and output folder.
+void expect_same_case(CaseSpec c, const CaseSpec& f, const std::string& what) {
+  c.title = f.title;
+  c.output.directory = f.output.directory;
+  EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << what;
+}
+
 // The two sweeps measure each setting against the figure-3 bed of the same shape and seed, which the figure-3
 // sweep runs: with its one setting put back, every case is a figure-3 sweep case but for its title and folder.
 TEST(Examples, TheSetupAndSensitivitySweepsCompareWithTheFigure3SweepsCases) {
@@ -246,25 +271,17 @@ TEST(Examples, TheSetupAndSensitivitySweepsCompareWithTheFigure3SweepsCases) {
   const auto expect_twin = [&](CaseSpec c, const std::string& name) {
     const SweepCase* twin = figure3_twin(c);
     ASSERT_NE(twin, nullptr) << name << ": no figure-3 case of its shape and seed";
-    const CaseSpec f = read_case_text(twin->case_toml, twin->name);
-    c.title = f.title;
-    c.output.directory = f.output.directory;
-    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against " << twin->name;
+    expect_same_case(c, read_case_text(twin->case_toml, twin->name), name + " against " + twin->name);
   };
   std::size_t compared = 0;
   for (auto [name, c] : sweep_cases("critical_angle_sensitivity.sweep.toml", 40u)) {
-    c.critical_angle->hold_s = base.critical_angle->hold_s;
-    c.critical_angle->min_hold_s = base.critical_angle->min_hold_s;
-    c.contact.hidden_cap_filter = base.contact.hidden_cap_filter;
-    c.material.contact.rolling_friction = base.material.contact.rolling_friction;
+    put_back_sensitivity(c, base);
     expect_twin(c, name);
     ++compared;
   }
   for (auto [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
     if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
-    c.grains[0].placement = base.grains[0].placement;
-    c.grains[0].count = base.grains[0].count;
-    c.domain.length_x_m = base.domain.length_x_m;
+    put_back_setup(c, base);
     expect_twin(c, name);
     ++compared;
   }
@@ -282,12 +299,8 @@ TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThe
     ASSERT_NE(twin, f3.cases.end()) << name << ": the plain reference has the same name in the figure-3 sweep";
     const CaseSpec f = read_case_text(twin->case_toml, twin->name);
     EXPECT_EQ(f.critical_angle->coarse_step_deg, 0.0) << twin->name;
-    c.critical_angle->coarse_step_deg = f.critical_angle->coarse_step_deg;
-    c.critical_angle->repose_step_deg = f.critical_angle->repose_step_deg;
-    c.critical_angle->slip_displacement = f.critical_angle->slip_displacement;
-    c.title = f.title;
-    c.output.directory = f.output.directory;
-    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against the figure-3 sweep's " << twin->name;
+    take_protocol(c, f);
+    expect_same_case(c, f, name + " against the figure-3 sweep's " + twin->name);
     ++compared;
   }
   EXPECT_EQ(compared, 15u);
@@ -309,23 +322,15 @@ void expect_bracketed_twins(const char* bracketed_file, const char* plain_file, 
     EXPECT_EQ(name, plain[i].first) << bracketed_file << ": the plain sweep's settings in the same order";
     EXPECT_EQ(c.critical_angle->coarse_step_deg, 1.0) << name;
     EXPECT_EQ(c.critical_angle->repose_step_deg, 0.0) << name;
-    // The plain sweep's case but for the protocol.
-    p.critical_angle->coarse_step_deg = c.critical_angle->coarse_step_deg;
-    p.critical_angle->repose_step_deg = c.critical_angle->repose_step_deg;
-    p.critical_angle->slip_displacement = c.critical_angle->slip_displacement;
-    p.title = c.title;
-    p.output.directory = c.output.directory;
-    EXPECT_EQ(write_case_toml(c), write_case_toml(p)) << name << ": the plain sweep's case with the bracket";
+    take_protocol(p, c);  // the plain sweep's case but for the protocol
+    expect_same_case(p, c, name + ": the plain sweep's case with the bracket");
     if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
     const auto twin = std::find_if(references.begin(), references.end(), [&](const auto& r) {
       return r.second.seed == c.seed && r.second.critical_angle->gamma2_rad == c.critical_angle->gamma2_rad;
     });
     ASSERT_NE(twin, references.end()) << name << ": no protocol-sweep case of its shape and seed";
-    const CaseSpec& f = twin->second;
-    put_back(c, f);
-    c.title = f.title;
-    c.output.directory = f.output.directory;
-    EXPECT_EQ(write_case_toml(c), write_case_toml(f)) << name << " against the protocol sweep's " << twin->first;
+    put_back(c, twin->second);
+    expect_same_case(c, twin->second, name + " against the protocol sweep's " + twin->first);
     ++compared;
   }
   EXPECT_GT(compared, 0u) << bracketed_file;
@@ -333,21 +338,12 @@ void expect_bracketed_twins(const char* bracketed_file, const char* plain_file, 
 
 TEST(Examples, TheBracketedSensitivitySweepComparesWithTheProtocolSweepsCases) {
   expect_bracketed_twins("critical_angle_sensitivity_bracket.sweep.toml", "critical_angle_sensitivity.sweep.toml", 40u,
-                         [](CaseSpec& c, const CaseSpec& f) {
-                           c.critical_angle->hold_s = f.critical_angle->hold_s;
-                           c.critical_angle->min_hold_s = f.critical_angle->min_hold_s;
-                           c.contact.hidden_cap_filter = f.contact.hidden_cap_filter;
-                           c.material.contact.rolling_friction = f.material.contact.rolling_friction;
-                         });
+                         put_back_sensitivity);
 }
 
 TEST(Examples, TheBracketedSetupAndFrictionSweepsCompareWithTheProtocolSweepsCases) {
   expect_bracketed_twins("critical_angle_setup_bracket.sweep.toml", "critical_angle_setup.sweep.toml", 40u,
-                         [](CaseSpec& c, const CaseSpec& f) {
-                           c.grains[0].placement = f.grains[0].placement;
-                           c.grains[0].count = f.grains[0].count;
-                           c.domain.length_x_m = f.domain.length_x_m;
-                         });
+                         put_back_setup);
   expect_bracketed_twins("sphere_friction_bracket.sweep.toml", "sphere_friction.sweep.toml", 20u,
                          [](CaseSpec& c, const CaseSpec& f) {
                            EXPECT_NE(c.material.contact.friction, f.material.contact.friction)
