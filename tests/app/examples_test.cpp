@@ -226,6 +226,9 @@ TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthOrTheFootprintOfTh
     EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << name;
     EXPECT_EQ(rough + deep + wide + lattice, 1) << name << ": the references are the figure-3 sweep's cases";
     EXPECT_EQ(lattice, name.find("lattice") != std::string::npos) << name;
+    // The deep bed is placed in a region twice as high, the others in the figure-3 bed's.
+    EXPECT_EQ(c.domain.height_m, (deep ? 2.0 : 1.0) * base.domain.height_m) << name;
+    EXPECT_EQ(c.grains[0].z_max_m.value_or(-1.0), c.domain.height_m) << name;
     EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
     EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << name;
   }
@@ -242,6 +245,8 @@ void put_back_setup(CaseSpec& c, const CaseSpec& f) {
   c.grains[0].placement = f.grains[0].placement;
   c.grains[0].count = f.grains[0].count;
   c.domain.length_x_m = f.domain.length_x_m;
+  c.domain.height_m = f.domain.height_m;
+  c.grains[0].z_max_m = f.grains[0].z_max_m;
 }
 // The tilt protocol of `like` (plain or bracket-and-refine) given to `c`.
 void take_protocol(CaseSpec& c, const CaseSpec& like) {
