@@ -150,9 +150,9 @@ TEST(Examples, EveryExampleRunsBriefly) {
 }
 
 TEST(Examples, TheFigureSweepsExpandIntoThePapersCases) {
-  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the sensitivity, the setup details and the friction calibration (each
-  // by both protocols), the protocol comparison, two slab-resolution sweeps, Slurm's tiny one
-  ASSERT_EQ(example_sweeps().size(), 13u);
+  // figures 3 (R2/R1 = 1/2 and 2/3) and 4, the 2/3 series, the sensitivity, the setup details and the friction
+  // calibration (each by both protocols), the protocol comparison, two slab-resolution sweeps, Slurm's tiny one
+  ASSERT_EQ(example_sweeps().size(), 14u);
   // Figure 3: 9 shapes x 10 seeds, each case one repeat of the shape and seed the critical-angle command runs.
   const SweepPlan f3 = expand_sweep(read_sweep_file((examples_dir / "figure3.sweep.toml").string()));
   ASSERT_EQ(f3.cases.size(), 90u);
@@ -366,6 +366,21 @@ TEST(Examples, TheTwoThirdsSeriesIsFigure3sBedWithTheLargerSecondBall) {
     EXPECT_GT(c.critical_angle->gamma2_rad[0], 0.0) << "composites only: " << name;
     EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
     EXPECT_EQ(c.critical_angle->step_deg, base.critical_angle->step_deg) << name;
+  }
+}
+
+// Its angles compare with the protocol sweep's R2/R1 = 1/2 cases, measured the same way.
+TEST(Examples, TheBracketedTwoThirdsSeriesIsThePlainSeriesWithTheBracket) {
+  const auto plain = sweep_cases("figure3_ratio2_3.sweep.toml", 25u);
+  const auto bracketed = sweep_cases("figure3_ratio2_3_bracket.sweep.toml", 25u);
+  const CaseSpec reference = sweep_cases("critical_angle_protocol.sweep.toml", 15u).front().second;
+  ASSERT_EQ(bracketed.size(), plain.size());
+  for (std::size_t i = 0; i < bracketed.size(); ++i) {
+    auto [name, c] = bracketed[i];
+    CaseSpec p = plain[i].second;
+    EXPECT_EQ(name, plain[i].first) << "the plain series' cases in the same order";
+    take_protocol(p, reference);  // the plain case with the protocol sweep's bracket
+    expect_same_case(p, c, name + ": the plain 2/3 case with the bracket");
   }
 }
 
