@@ -215,19 +215,21 @@ TEST(Examples, TheSensitivitySweepChangesOneSettingAtATimeFromTheFigure3Case) {
   }
 }
 
-TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthOrTheFootprintOfTheFigure3Bed) {
+TEST(Examples, TheSetupSweepChangesThePlacementTheBaseTheDepthTheFootprintOrTheDropHeightOfTheFigure3Bed) {
   const CaseSpec base = figure3_case();
   ASSERT_EQ(base.grains[0].placement, Placement::random);
-  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
+  for (const auto& [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 50u)) {
     const bool rough = c.fixed_layer.ball_diameter_m > 0.0, row = c.fixed_row.ball_diameter_m > 0.0;
     const bool deep = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == base.domain.length_x_m;
     const bool wide = c.grains[0].count == 2 * base.grains[0].count && c.domain.length_x_m == 2 * base.domain.length_x_m;
     const bool lattice = c.grains[0].placement == Placement::lattice;
+    const bool tall = c.grains[0].count == base.grains[0].count && c.domain.height_m == 2 * base.domain.height_m;
     EXPECT_NE(rough, row) << "a fixed row or a fixed layer, not both: " << name;
-    EXPECT_EQ(rough + deep + wide + lattice, 1) << name << ": the references are the figure-3 sweep's cases";
+    EXPECT_EQ(rough + deep + wide + lattice + tall, 1) << name << ": the references are the figure-3 sweep's cases";
     EXPECT_EQ(lattice, name.find("lattice") != std::string::npos) << name;
-    // The deep bed is placed in a region twice as high, the others in the figure-3 bed's.
-    EXPECT_EQ(c.domain.height_m, (deep ? 2.0 : 1.0) * base.domain.height_m) << name;
+    // The deep and the tall bed are placed in a region twice as high, the others in the figure-3 bed's.
+    EXPECT_EQ(c.domain.height_m, (deep || tall ? 2.0 : 1.0) * base.domain.height_m) << name;
+    EXPECT_EQ(tall, name.find("tall") != std::string::npos) << name;
     EXPECT_EQ(c.grains[0].z_max_m.value_or(-1.0), c.domain.height_m) << name;
     EXPECT_EQ(c.critical_angle->hold_s, base.critical_angle->hold_s) << name;
     EXPECT_EQ(c.material.contact.friction, base.material.contact.friction) << name;
@@ -284,13 +286,13 @@ TEST(Examples, TheSetupAndSensitivitySweepsCompareWithTheFigure3SweepsCases) {
     expect_twin(c, name);
     ++compared;
   }
-  for (auto [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 40u)) {
+  for (auto [name, c] : sweep_cases("critical_angle_setup.sweep.toml", 50u)) {
     if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
     put_back_setup(c, base);
     expect_twin(c, name);
     ++compared;
   }
-  EXPECT_EQ(compared, 70u);
+  EXPECT_EQ(compared, 80u);
 }
 
 TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThePlainClimb) {
@@ -347,7 +349,7 @@ TEST(Examples, TheBracketedSensitivitySweepComparesWithTheProtocolSweepsCases) {
 }
 
 TEST(Examples, TheBracketedSetupAndFrictionSweepsCompareWithTheProtocolSweepsCases) {
-  expect_bracketed_twins("critical_angle_setup_bracket.sweep.toml", "critical_angle_setup.sweep.toml", 40u,
+  expect_bracketed_twins("critical_angle_setup_bracket.sweep.toml", "critical_angle_setup.sweep.toml", 50u,
                          put_back_setup);
   expect_bracketed_twins("sphere_friction_bracket.sweep.toml", "sphere_friction.sweep.toml", 20u,
                          [](CaseSpec& c, const CaseSpec& f) {
