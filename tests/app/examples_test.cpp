@@ -313,6 +313,14 @@ TEST(Examples, TheProtocolSweepIsTheFigure3SweepsCasesWithTheBracketInsteadOfThe
   EXPECT_EQ(compared, 15u);
 }
 
+// The bracketed sweep's case `b` is the plain sweep's case `p` of the same place, given the protocol of `like`.
+void expect_plain_case_with_protocol(const std::pair<std::string, CaseSpec>& b, std::pair<std::string, CaseSpec> p,
+                                     const CaseSpec& like, const std::string& what) {
+  EXPECT_EQ(b.first, p.first) << what << ": the plain sweep's cases in the same order";
+  take_protocol(p.second, like);
+  expect_same_case(p.second, b.second, b.first + ": the plain sweep's case with the bracket");
+}
+
 // The fast protocol's sensitivities, setup details and friction scan: each case is the protocol sweep's case of
 // its shape and seed (the bracketed reference) with its one setting changed, as the plain sweep's same-named case
 // is the figure-3 sweep's.
@@ -325,12 +333,9 @@ void expect_bracketed_twins(const char* bracketed_file, const char* plain_file, 
   std::size_t compared = 0;
   for (std::size_t i = 0; i < bracketed.size(); ++i) {
     auto [name, c] = bracketed[i];
-    CaseSpec p = plain[i].second;
-    EXPECT_EQ(name, plain[i].first) << bracketed_file << ": the plain sweep's settings in the same order";
     EXPECT_EQ(c.critical_angle->coarse_step_deg, 1.0) << name;
     EXPECT_EQ(c.critical_angle->repose_step_deg, 0.0) << name;
-    take_protocol(p, c);  // the plain sweep's case but for the protocol
-    expect_same_case(p, c, name + ": the plain sweep's case with the bracket");
+    expect_plain_case_with_protocol(bracketed[i], plain[i], c, bracketed_file);
     if (c.fixed_layer.ball_diameter_m > 0.0) continue;  // another base case: the rough floor
     const auto twin = std::find_if(references.begin(), references.end(), [&](const auto& r) {
       return r.second.seed == c.seed && r.second.critical_angle->gamma2_rad == c.critical_angle->gamma2_rad;
@@ -377,13 +382,8 @@ TEST(Examples, TheBracketedTwoThirdsSeriesIsThePlainSeriesWithTheBracket) {
   const auto bracketed = sweep_cases("figure3_ratio2_3_bracket.sweep.toml", 25u);
   const CaseSpec reference = sweep_cases("critical_angle_protocol.sweep.toml", 15u).front().second;
   ASSERT_EQ(bracketed.size(), plain.size());
-  for (std::size_t i = 0; i < bracketed.size(); ++i) {
-    auto [name, c] = bracketed[i];
-    CaseSpec p = plain[i].second;
-    EXPECT_EQ(name, plain[i].first) << "the plain series' cases in the same order";
-    take_protocol(p, reference);  // the plain case with the protocol sweep's bracket
-    expect_same_case(p, c, name + ": the plain 2/3 case with the bracket");
-  }
+  for (std::size_t i = 0; i < bracketed.size(); ++i)  // with the protocol sweep's bracket
+    expect_plain_case_with_protocol(bracketed[i], plain[i], reference, "figure3_ratio2_3_bracket.sweep.toml");
 }
 
 TEST(Examples, TheFrictionCalibrationVariesOnlyTheSpheresFriction) {
