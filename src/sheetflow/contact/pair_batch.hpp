@@ -114,8 +114,9 @@ void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
     // Contact point at the middle of the overlap; arms from each body's CM.
     const Vec3 arm_i = Vec3{b.oix[k], b.oiy[k], b.oiz[k]} + (ri - 0.5 * overlap) * n;
     const Vec3 arm_j = Vec3{b.ojx[k], b.ojy[k], b.ojz[k]} - (rj - 0.5 * overlap) * n;
-    const bool visible = (dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
-                         (dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0);
+    // Both tests, not a short-circuit: no branch in the vectorized loop.
+    const bool visible = static_cast<int>(dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
+                         static_cast<int>(dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0);
     const Vec3 wi{b.wix[k], b.wiy[k], b.wiz[k]}, wj{b.wjx[k], b.wjy[k], b.wjz[k]};
     const Vec3 vc = (Vec3{b.vix[k], b.viy[k], b.viz[k]} + cross(wi, arm_i)) -
                     (Vec3{b.vjx[k], b.vjy[k], b.vjz[k]} + cross(wj, arm_j));

@@ -214,7 +214,7 @@ void turn_tops(TopRows& r, double dt) {
     const double h2 = h * h;
     const double sh = h * (1.0 - h2 * i6 * (1.0 - h2 * i20 * (1.0 - h2 * i42)));
     const double ch = 1.0 - 0.5 * h2 * (1.0 - h2 * i12 * (1.0 - h2 * i30 * (1.0 - h2 * i56)));
-    r.small[k] = (x2 < 0.0025) & (h2 < 0.0025) ? 1.0 : 0.0;
+    r.small[k] = static_cast<int>(x2 < 0.0025) & static_cast<int>(h2 < 0.0025) ? 1.0 : 0.0;  // no branch
     Quat q = times_axis_turn<2>(Quat{c, lx * f, ly * f, lz * f} * q0, ch, sh);
     renormalise(q);
     const Vec3 axis = body_z_axis(q);
