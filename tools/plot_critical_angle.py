@@ -4,7 +4,7 @@ paper's figure 3: the critical angle of the tilted bed against the Corey shape f
 each repeat as a small symbol, the mean ± 1 sample standard deviation over the repeats of a shape as a large
 one (composites joined per R2/R1 series, spheres apart), the angle of repose likewise where it was measured,
 the angle of the first slip (slip_angle_deg, the stricter criterion read from the same runs) where it differs
-from the critical angle, and the paper's two values for reference. Repeats in which the bed never failed are left out of the means
+from the critical angle, and the paper's values for reference. Repeats in which the bed never failed are left out of the means
 (as in summary.json) and counted in the legend.
 
 Reads critical_angle.csv (one row per repeat) or, for a sweep that has not finished, the rows of the repeats
@@ -25,6 +25,10 @@ import numpy as np  # noqa: E402
 # Calantoni, Holland & Drake (2004), section 3a: spheres 26 deg, beach-sand composite (R2/R1 = 1/2,
 # gamma2 = 5pi/8, Corey 0.881) 32.9 deg.
 PAPER = [(1.0, 26.0), (0.8807, 32.9)]
+# Its abstract: "nearly 39 deg" for the most elongated shapes, drawn (hollow, as approximate) at the most
+# elongated grain of the R2/R1 = 1/2 series, gamma2 = pi (Corey 0.8165, `sheetflow shape --r1 1 --r2 0.5
+# --gamma2 1pi`). Not in figure3.csv's paper_deg, which holds the two stated values only.
+PAPER_ELONGATED = (0.8165, 39.0)
 MARKERS = ["s", "^", "D", "v", "P"]
 
 
@@ -174,11 +178,13 @@ def main():
     if spheres:
         draw([spheres], CYCLE[0], "o", "spheres", False)
     ax.plot([p[0] for p in PAPER], [p[1] for p in PAPER], "*", color=BLACK, ms=9,
-            label="Calantoni et al. (2004)", zorder=2)
+            label="Calantoni et al. (2004): spheres 26°, beach-sand grain 32.9°", zorder=2)
+    ax.plot(*PAPER_ELONGATED, "*", color=BLACK, mfc="none", ms=9, mew=0.8,
+            label="Calantoni et al. (2004): ≈ 39° for the most elongated", zorder=2)
     ax.set_xlabel("Corey shape factor $c/\\sqrt{ab}$ (–)")
     ax.set_ylabel("angle (°)")
     lo, hi = ax.get_xlim()
-    ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, 0.8807) - 0.01)  # inverted: spheres (1) on the left
+    ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, PAPER_ELONGATED[0]) - 0.01)  # inverted: spheres (1) on the left
     ylo, yhi = ax.get_ylim()
     ax.set_ylim(ylo - 0.05 * (yhi - ylo), yhi + 0.05 * (yhi - ylo))
     # Below the axes, where it hides no point.
