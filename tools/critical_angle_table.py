@@ -122,7 +122,8 @@ def main():
     if spheres:
         base = critical_by_seed(of[spheres[0]])
         b = mean_sd_se(list(base.values()))
-        print("\nRise over the spheres (°): difference of the means ± its standard error; paired over common seeds:\n")
+        print("\nRise over the spheres (°): difference of the means ± its standard error; "
+              "paired over common seeds:\n")
         for s in shapes:
             if s[1] == 0.0:
                 continue

@@ -89,6 +89,13 @@ def pi_fraction(gamma2_over_pi):
     num = "" if f.numerator == 1 else str(f.numerator)
     return f"{num}π" if f.denominator == 1 else f"{num}π/{f.denominator}"
 
+def ratio_text(ratio):
+    """R2/R1 as the fraction it was set as where it is one with a denominator of 8 or less ("1/2", "2/3")."""
+    from fractions import Fraction
+    f = Fraction(ratio).limit_denominator(8)
+    return f"{f.numerator}/{f.denominator}" if f.denominator > 1 and abs(float(f) - ratio) < 1e-6 else f"{ratio:g}"
+
+
 def paper_angle(ratio, gamma2_over_pi):
     """The paper's angle for this shape (section 3a), or NaN: spheres 26, the beach-sand grain 32.9 deg."""
     if gamma2_over_pi == 0.0:
@@ -130,7 +137,8 @@ def main():
         sys.exit(f"plot_critical_angle.py: {run} holds no critical_angle.csv and no finished repeat in repeats/ "
                  "or sweep.csv")
     shapes = sorted({(float(r["r2_over_r1"]), float(r["gamma2_rad"])) for r in rows})
-    fig, ax = plt.subplots(figsize=(ONE_COLUMN * 1.55, 5.1))
+    # The legend gets an axes of its own below the plot, sized by its entries once they are known.
+    fig, (ax, key) = plt.subplots(2, 1, figsize=(ONE_COLUMN * 1.55, 5.1))
     series, spheres, unfailed = {}, None, 0
     for ratio, gamma in shapes:
         sel = rows[(rows["r2_over_r1"] == ratio) & (rows["gamma2_rad"] == gamma)]
@@ -174,7 +182,8 @@ def main():
 
     for i, (ratio, pts) in enumerate(sorted(series.items())):
         pts.sort()
-        draw(pts, CYCLE[(i + 1) % len(CYCLE)], MARKERS[i % len(MARKERS)], f"composites, $R_2/R_1$ = {ratio:g}", True)
+        draw(pts, CYCLE[(i + 1) % len(CYCLE)], MARKERS[i % len(MARKERS)],
+             f"composites, $R_2/R_1$ = {ratio_text(ratio)}", True)
     if spheres:
         draw([spheres], CYCLE[0], "o", "spheres", False)
     ax.plot([p[0] for p in PAPER], [p[1] for p in PAPER], "*", color=BLACK, ms=9,
@@ -187,22 +196,27 @@ def main():
     ax.set_xlim(max(hi, 1.0) + 0.01, min(lo, PAPER_ELONGATED[0]) - 0.01)  # inverted: spheres (1) on the left
     ylo, yhi = ax.get_ylim()
     ax.set_ylim(ylo - 0.05 * (yhi - ylo), yhi + 0.05 * (yhi - ylo))
-    # Below the axes, where it hides no point.
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7, ncol=1, frameon=False)
+    # Below the axes, where it hides no point: the plot keeps 2.6 in, the key one line per entry.
+    handles, labels = ax.get_legend_handles_labels()
+    key_height = 0.15 * len(labels) + 0.15
+    fig.set_size_inches(ONE_COLUMN * 1.55, 2.6 + 1.3 + key_height)
+    ax.get_gridspec().set_height_ratios([2.6, key_height])
+    key.axis("off")
+    key.legend(handles, labels, loc="center", fontsize=7, ncol=1, frameon=False)
     # The shapes' gamma2 on a top axis (one R2/R1 series; with several, the legend tells them apart).
     if len(series) == 1:
         pts = next(iter(series.values()))
         top = ax.secondary_xaxis("top")
         top.set_xticks([p[0] for p in pts], [pi_fraction(p[5]) for p in pts])
         top.tick_params(direction="in", labelsize=7)
-        top.set_xlabel(f"$\\gamma_2$ of the composites ($R_2/R_1$ = {next(iter(series)):g})", fontsize=8)
+        top.set_xlabel(f"$\\gamma_2$ of the composites ($R_2/R_1$ = {ratio_text(next(iter(series)))})", fontsize=8)
         ax.tick_params(top=False)
     what = "large symbols: mean ± 1 sd over the repeats; small: each repeat"
     if unfailed:
         what += f"; {unfailed} repeat{'s' if unfailed > 1 else ''} that never failed left out"
     repose = np.any(np.isfinite(rows["repose_angle_deg"]))
     measured = "Critical angle and angle of repose" if repose else "Critical angle"
-    title = f"{run_title(run)}\n{measured} of a tilted bed against grain shape ({what})"
+    title = f"{run_title(run)}\n{measured} of a tilted bed against grain shape\n({what})"
     if not finished:
         title += f"\nUnfinished sweep: {rows.size} repeat{'s' if rows.size != 1 else ''} done so far"
         where = "sweep.csv" if os.path.isfile(os.path.join(run, "sweep.csv")) else "repeats/"

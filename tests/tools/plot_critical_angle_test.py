@@ -15,6 +15,10 @@ class Gamma2Labels(unittest.TestCase):
         self.assertEqual([pca.pi_fraction(k / 8) for k in range(1, 9)],
                          ["π/8", "π/4", "3π/8", "π/2", "5π/8", "3π/4", "7π/8", "π"])
 
+    def test_size_ratios_are_written_as_the_fractions_they_were_set_as(self):
+        self.assertEqual([pca.ratio_text(r) for r in (0.5, 2 / 3, 0.666667, 0.75)], ["1/2", "2/3", "2/3", "3/4"])
+        self.assertEqual([pca.ratio_text(r) for r in (0.3, 0.61803)], ["0.3", "0.61803"])  # no eighths
+
     def test_other_shapes_keep_their_own_fraction(self):
         self.assertEqual(pca.pi_fraction(2 / 3), "2π/3")
         self.assertEqual(pca.pi_fraction(1 / 3), "π/3")
