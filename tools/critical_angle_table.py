@@ -20,13 +20,9 @@ import statistics
 import sys
 import tomllib
 
-from plot_critical_angle import PAPER_ELONGATED, paper_angle, pi_fraction
+from plot_critical_angle import PAPER_ELONGATED, number, paper_angle, pi_fraction
 
 FIELDS = ["r2_over_r1", "gamma2_over_pi", "seed", "critical_angle_deg", "repose_angle_deg", "failed", "corey"]
-
-
-def number(text):
-    return float(text) if text not in ("", None) else float("nan")
 
 
 def read_repeats(run):
