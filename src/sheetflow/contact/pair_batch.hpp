@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "sheetflow/math/vec3.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -21,7 +22,7 @@ struct alignas(64) PairBatch {
   // Rows are filled up to a multiple of kLanes (the last pair repeated), so that every contact goes through
   // the vector body of the law's loop and none through its scalar remainder: a contact's forces then do not
   // depend on where in a batch it falls (where a thread's part of the list starts), bit for bit.
-  static constexpr std::size_t kLanes = 4;
+  static constexpr std::size_t kLanes = kWideSimdLanes;
   std::size_t size = 0, rows = 0;
   std::uint32_t pair[kCapacity], ball_i[kCapacity], body_i[kCapacity], body_j[kCapacity];
   // Separation j - i (minimum image, m), radii (m), spring history (m).
@@ -102,9 +103,9 @@ inline void gather_touching(const World& w, const std::uint32_t* first, const st
 }
 
 // Pass 3: the contact law over the batch; springs back into the list. One loop of arithmetic and selects.
-// (The springs of listed pairs apart are cleared by the caller.)
+// (The springs of listed pairs apart are cleared by the caller.) Inlined into the two compiled forms below.
 template <class Law>
-void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
+[[gnu::always_inline]] inline void batch_forces_rows(const Law& law, double dt, PairBatch& b, Vec3* springs) {
   for (std::size_t k = 0; k < b.rows; ++k) {
     const Vec3 d{b.dx[k], b.dy[k], b.dz[k]};
     const double ri = b.ri[k], rj = b.rj[k];
@@ -133,6 +134,21 @@ void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
   }
   for (std::size_t k = 0; k < b.size; ++k) springs[b.pair[k]] = Vec3{b.sx[k], b.sy[k], b.sz[k]};
 }
+
+// The law as the build's target vectorizes it (4 contacts per instruction with AVX2, x86-64-v3).
+template <class Law>
+void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
+  batch_forces_rows(law, dt, b, springs);
+}
+
+#if SHEETFLOW_WIDE_SIMD
+// The same loop 8 contacts per instruction (AVX-512), where wide_simd_available(); the same bits
+// (WideSimd.TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn).
+template <class Law>
+SHEETFLOW_AVX512_FORM void batch_forces_wide(const Law& law, double dt, PairBatch& b, Vec3* springs) {
+  batch_forces_rows(law, dt, b, springs);
+}
+#endif
 
 }  // namespace detail
 }  // namespace sheetflow

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sheetflow/parallel/thread_part.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -174,7 +175,7 @@ namespace {
 // then does not depend on where a batch or a thread's part starts. A body whose angles leave the series'
 // range (`small` = 0) is turned again by the scalar path.
 struct TopRows {
-  static constexpr std::size_t kCapacity = 32, kLanes = 4;
+  static constexpr std::size_t kCapacity = 32, kLanes = kWideSimdLanes;
   std::size_t size = 0;
   std::uint32_t body[kCapacity];
   double qw[kCapacity], qx[kCapacity], qy[kCapacity], qz[kCapacity];
@@ -196,7 +197,8 @@ std::size_t pad_rows(TopRows& r) {
   return rows;
 }
 
-void turn_tops(TopRows& r, double dt) {
+// Inlined into the two compiled forms below (parallel/wide_simd.hpp).
+[[gnu::always_inline]] inline void turn_tops_rows(TopRows& r, double dt) {
   constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
   constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
   const std::size_t rows = pad_rows(r);
@@ -225,6 +227,14 @@ void turn_tops(TopRows& r, double dt) {
   }
 }
 
+void turn_tops(TopRows& r, double dt) { turn_tops_rows(r, dt); }
+
+#if SHEETFLOW_WIDE_SIMD
+// 8 bodies per instruction, where wide_simd_available(); the same bits
+// (WideSimd.TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn).
+SHEETFLOW_AVX512_FORM void turn_tops_wide(TopRows& r, double dt) { turn_tops_rows(r, dt); }
+#endif
+
 }  // namespace
 
 // Positions are drifted at once; symmetric tops are turned a batch at a
@@ -244,9 +254,15 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     set_derived_state(w, k, b.position[k], q, l);
   };
   TopRows tops;
+  [[maybe_unused]] const bool wide = wide_simd_available();
   const auto flush_tops = [&] {
     if (tops.size == 0) return;
-    turn_tops(tops, dt);
+#if SHEETFLOW_WIDE_SIMD
+    if (wide)
+      turn_tops_wide(tops, dt);
+    else
+#endif
+      turn_tops(tops, dt);
     for (std::size_t k = 0; k < tops.size; ++k) {
       const std::uint32_t i = tops.body[k];
       if (tops.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
