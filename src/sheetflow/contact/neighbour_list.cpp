@@ -26,9 +26,15 @@ bool NeighbourList::moved_beyond_half_skin(const World& w, std::size_t begin, st
   if (position_at_build_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
   const PeriodicImage image = w.box.image();
-  bool moved = false;
-  for (std::size_t i = begin; i < end && !moved; ++i) moved = norm2(image(p[i] - position_at_build_[i])) > limit2;
-  return moved;
+  // Blocks of 64 balls without an exit inside, so that the test vectorizes; the answer is the same.
+  constexpr std::size_t block = 64;
+  for (std::size_t i0 = begin; i0 < end; i0 += block) {
+    const std::size_t i1 = std::min(end, i0 + block);
+    int moved = 0;
+    for (std::size_t i = i0; i < i1; ++i) moved |= static_cast<int>(norm2(image(p[i] - position_at_build_[i])) > limit2);
+    if (moved != 0) return true;
+  }
+  return false;
 }
 
 bool NeighbourList::needs_rebuild(const World& w, int threads, const BodySplit* split) const {

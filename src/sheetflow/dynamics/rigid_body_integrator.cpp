@@ -14,10 +14,15 @@ namespace {
 inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_velocity) {
   b.velocity[i] += b.force[i] * (b.inv_mass[i] * h);
   const Vec3& inv_i = b.inv_inertia[i];
+  // I1 = I2: the world-frame angular momentum (Bodies) takes the world torque as it stands, and omega needs the
+  // body axis, which the drift has just stored (the same bits as body_z_axis of the orientation).
+  if (has_axisymmetric_inertia(inv_i)) {
+    const Vec3 L = b.angular_momentum[i] += b.torque[i] * h;
+    if (refresh_angular_velocity) b.angular_velocity[i] = top_angular_velocity(b.axis[i], inv_i, L);
+    return;
+  }
   const Quat& q = b.orientation[i];
-  // I1 = I2: the world-frame angular momentum (Bodies) takes the world torque as it stands.
-  if (has_axisymmetric_inertia(inv_i)) b.angular_momentum[i] += b.torque[i] * h;
-  else b.angular_momentum[i] += rotate_inverse(q, b.torque[i]) * h;
+  b.angular_momentum[i] += rotate_inverse(q, b.torque[i]) * h;
   if (refresh_angular_velocity) b.angular_velocity[i] = angular_velocity_from(q, inv_i, b.angular_momentum[i]);
 }
 

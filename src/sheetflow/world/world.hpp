@@ -55,12 +55,17 @@ struct Wall {
 // body carries it in its body (principal) frame.
 inline bool has_axisymmetric_inertia(const Vec3& inv_inertia) { return inv_inertia.x == inv_inertia.y; }
 
+// The symmetric top's (I1 = I2) omega from its world body axis: L / I1 + L3 (1/I3 - 1/I1) axis (rad/s).
+inline Vec3 top_angular_velocity(const Vec3& axis, const Vec3& inv_inertia, const Vec3& L) {
+  if (inv_inertia.z == inv_inertia.x) return inv_inertia.x * L;  // a sphere: the same value, without the axis
+  return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
+}
+
 // omega = R(q) I^-1 L_body; for I1 = I2, L_world / I1 + L3 (1/I3 - 1/I1) axis with L3 = L_world . axis (rad/s).
 inline Vec3 angular_velocity_from(const Quat& q, const Vec3& inv_inertia, const Vec3& L) {
   if (!has_axisymmetric_inertia(inv_inertia)) return rotate(q, hadamard(inv_inertia, L));
-  if (inv_inertia.z == inv_inertia.x) return inv_inertia.x * L;  // a sphere: the same value, without the axis
-  const Vec3 axis = body_z_axis(q);
-  return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
+  if (inv_inertia.z == inv_inertia.x) return inv_inertia.x * L;  // no axis needed (top_angular_velocity)
+  return top_angular_velocity(body_z_axis(q), inv_inertia, L);
 }
 
 // The angular momentum to carry (above) for a body-frame one: R(q) L_body if I1 = I2, else L_body itself.
