@@ -31,7 +31,8 @@ bool NeighbourList::moved_beyond_half_skin(const World& w, std::size_t begin, st
   for (std::size_t i0 = begin; i0 < end; i0 += block) {
     const std::size_t i1 = std::min(end, i0 + block);
     int moved = 0;
-    for (std::size_t i = i0; i < i1; ++i) moved |= static_cast<int>(norm2(image(p[i] - position_at_build_[i])) > limit2);
+    for (std::size_t i = i0; i < i1; ++i)
+      moved |= static_cast<int>(norm2(image(p[i] - position_at_build_[i])) > limit2);
     if (moved != 0) return true;
   }
   return false;
