@@ -135,9 +135,10 @@ template <class Law>
   for (std::size_t k = 0; k < b.size; ++k) springs[b.pair[k]] = Vec3{b.sx[k], b.sy[k], b.sz[k]};
 }
 
-// The law as the build's target vectorizes it (4 contacts per instruction with AVX2, x86-64-v3).
+// The law as the build's target vectorizes it (4 contacts per instruction with AVX2, x86-64-v3). Flattened
+// like the AVX-512 form, so that both see the same statements (and fuse the same multiply-adds) at any -O.
 template <class Law>
-void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
+[[gnu::flatten]] void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
   batch_forces_rows(law, dt, b, springs);
 }
 

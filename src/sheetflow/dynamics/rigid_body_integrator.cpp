@@ -232,7 +232,8 @@ std::size_t pad_rows(TopRows& r) {
   }
 }
 
-void turn_tops(TopRows& r, double dt) { turn_tops_rows(r, dt); }
+// Flattened like the AVX-512 form, so that both see the same statements at any -O.
+[[gnu::flatten]] void turn_tops(TopRows& r, double dt) { turn_tops_rows(r, dt); }
 
 #if SHEETFLOW_WIDE_SIMD
 // 8 bodies per instruction, where wide_simd_available(); the same bits
