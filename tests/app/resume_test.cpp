@@ -168,15 +168,18 @@ TEST(Resume, ARunKilledAtRandomMomentsAndResumedEndsAsIfNeverStopped) {
   write_text(tmp.path() / "case.toml", tiny_dry_run(0.4));
   ASSERT_EQ(sheetflow_in(tmp.path(), "run -q case.toml -o whole").exit_code, 0);
   std::mt19937 rng(20261214);
-  std::uniform_int_distribution<int> delay_ms(200, 800);
+  // Each kill comes once the run has written a drawn number of its 202 output rows, plus a drawn pause, so
+  // that it lands at a moment of the run's own course and not at a wall-clock time a fast machine outruns;
+  // the last kill is due by row 160 plus 40 ms.
+  std::uniform_int_distribution<int> extra_rows(0, 20), pause_ms(0, 40);
   const std::string bin = SHEETFLOW_BINARY;
   for (int k = 0; k < 4; ++k) {
     const std::string start = k == 0 ? "run -q case.toml -o parts --checkpoint-steps 1500" : "resume -q parts";
-    // The delay counts from the moment the run folder is made (run.toml written), so that a loaded
-    // machine's slow start does not turn the first kill into one before the run existed.
+    const int rows = 20 + 40 * k + extra_rows(rng);
     const std::string cmd = "cd '" + tmp.path().string() + "' && { '" + bin + "' " + start +
-                            " >/dev/null 2>&1 & pid=$!; while [ ! -f parts/run.toml ] && kill -0 $pid 2>/dev/null; "
-                            "do sleep 0.02; done; sleep " + std::to_string(delay_ms(rng) / 1000.0) +
+                            " >/dev/null 2>&1 & pid=$!; f=parts/timeseries.csv.partial; while kill -0 $pid 2>/dev/null; "
+                            "do [ -f $f ] && [ $(wc -l < $f) -ge " + std::to_string(rows) + " ] && break; sleep 0.01; "
+                            "done; sleep " + std::to_string(pause_ms(rng) / 1000.0) +
                             "; kill -KILL $pid 2>/dev/null; wait $pid; } ; true";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
   }
