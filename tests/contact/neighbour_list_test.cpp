@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../testing/scene.hpp"
+#include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -100,6 +101,12 @@ TEST(NeighbourList, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
       split.plan(w.bodies, static_cast<std::size_t>(threads));
       threaded.rebuild(w, threads, &split);
       EXPECT_EQ(list_pairs(threaded), expected) << "seed " << seed << ", " << threads << " threads, body split";
+      // And from inside a parallel region, each thread of the team searching its part (the step in one region).
+      NeighbourList in_region;
+      in_region.configure(w, skin, r);
+#pragma omp parallel num_threads(threads)
+      in_region.rebuild_part(w, this_thread_part(), &split);
+      EXPECT_EQ(list_pairs(in_region), expected) << "seed " << seed << ", " << threads << " threads in a region";
     }
     total_pairs += expected.size();
     for (const auto& p : expected) {  // pairs that only exist through the minimum image
@@ -199,8 +206,13 @@ TEST(NeighbourList, SurvivingPairsKeepTheirSpringThroughRebuildAndPeriodicWrappi
     x = w.box.wrap(x + 0.3 * r * Vec3{u(rng), u(rng), u(rng)});
   }
   update_derived_state(w);
+  NeighbourList copy = list;  // the same rebuild by two threads inside a parallel region: the same springs
   list.rebuild(w);
   EXPECT_EQ(list_pairs(list), brute_force_pairs(w, skin));
+#pragma omp parallel num_threads(2)
+  copy.rebuild_part(w, this_thread_part(), nullptr);
+  ASSERT_EQ(list_pairs(copy), list_pairs(list));
+  for (std::size_t p = 0; p < list.size(); ++p) EXPECT_EQ(copy.springs()[p], list.springs()[p]) << "pair " << p;
   std::size_t kept = 0, fresh = 0;
   for (std::size_t p = 0; p < list.size(); ++p) {
     const BallPair key{list.first()[p], list.second()[p]};

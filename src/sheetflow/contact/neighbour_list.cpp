@@ -58,51 +58,67 @@ bool NeighbourList::update(const World& w, int threads, const BodySplit* split) 
 void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i1, std::vector<std::uint32_t>& out_a,
                                std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const {
   const auto& balls = w.balls;
-  const auto& pos = balls.position;
-  const auto& items = cells_.items();
+  const Vec3* pos = balls.position.data();
+  const double* radius = balls.radius.data();
+  const std::uint32_t* body = balls.body.data();
+  const double* inv_mass = w.bodies.inv_mass.data();
+  const std::uint32_t* items = cells_.items().data();
   const PeriodicImage image = w.box.image();
   out_a.clear();
   out_b.clear();
   for (std::uint32_t i = i0; i < i1; ++i) {
-    const std::uint32_t body_i = balls.body[i];
-    const bool frozen_i = w.bodies.frozen(body_i);
+    const std::uint32_t body_i = body[i];
+    const bool frozen_i = inv_mass[body_i] == 0.0;
+    const Vec3 pi = pos[i];
+    const double ri = radius[i];
     int cx, cy, cz;
-    cells_.coords(cells_.cell_of(w.box, pos[i]), cx, cy, cz);
-    candidates.clear();
+    cells_.coords(cells_.cell_of(w.box, pi), cx, cy, cz);
+    // The neighbour cells' ranges of items, and room for all of them: each item is then written to the next
+    // free slot and kept or not without a branch (half the items are j < i, and whether one is kept is a coin
+    // toss no predictor learns).
+    int ranges = 0;
+    std::uint32_t range_begin[27], range_end[27];
+    std::size_t total = 0;
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
       if (z < 0 || z >= cells_.nz()) continue;
       for (int dy = -1; dy <= 1; ++dy) {
         const int y = (cy + dy + cells_.ny()) % cells_.ny();
         for (int dx = -1; dx <= 1; ++dx) {
-          const int x = (cx + dx + cells_.nx()) % cells_.nx();
-          const int c = cells_.cell_index(x, y, z);
-          for (std::uint32_t k = cells_.start(c); k < cells_.start(c + 1); ++k) {
-            const std::uint32_t j = items[k];
-            if (j <= i) continue;
-            const std::uint32_t body_j = balls.body[j];
-            if (body_j == body_i || (frozen_i && w.bodies.frozen(body_j))) continue;
-            const double cut = balls.radius[i] + balls.radius[j] + skin_;
-            if (norm2(image(pos[j] - pos[i])) < cut * cut) candidates.push_back(j);
-          }
+          const int c = cells_.cell_index((cx + dx + cells_.nx()) % cells_.nx(), y, z);
+          range_begin[ranges] = cells_.start(c);
+          range_end[ranges] = cells_.start(c + 1);
+          total += range_end[ranges] - range_begin[ranges];
+          ++ranges;
         }
       }
     }
-    std::sort(candidates.begin(), candidates.end());
-    for (const std::uint32_t j : candidates) {
-      out_a.push_back(i);
-      out_b.push_back(j);
+    if (candidates.size() < total) candidates.resize(total);
+    std::uint32_t* kept = candidates.data();
+    std::size_t n = 0;
+    for (int r = 0; r < ranges; ++r) {
+      for (std::uint32_t k = range_begin[r]; k < range_end[r]; ++k) {
+        const std::uint32_t j = items[k];
+        const std::uint32_t body_j = body[j];
+        const double cut = ri + radius[j] + skin_;
+        // j > i, another body, not both frozen, surfaces closer than the skin: all tested, none skipped.
+        const bool keep = static_cast<int>(j > i) & static_cast<int>(body_j != body_i) &
+                          static_cast<int>(!(frozen_i && inv_mass[body_j] == 0.0)) &
+                          static_cast<int>(norm2(image(pos[j] - pi)) < cut * cut);
+        kept[n] = j;
+        n += keep;
+      }
     }
+    std::sort(kept, kept + n);
+    out_a.insert(out_a.end(), n, i);
+    out_b.insert(out_b.end(), kept, kept + n);
   }
 }
 
-void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split) {
-  const auto& pos = w.balls.position;
-  const std::size_t n = w.balls.size();
-  cells_.bin(w.box, pos);
-  // Each thread searches the pairs of its part of the first balls; the parts, concatenated in thread order,
-  // are the one-thread list exactly (sorted by (a, b)), whatever the thread count.
-  const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+// Each thread searches the pairs of its part of the first balls; the parts, concatenated in thread order,
+// are the one-thread list exactly (sorted by (a, b)), whatever the thread count.
+void NeighbourList::begin_rebuild(const World& w, std::size_t parts) {
+  cells_.bin(w.box, w.balls.position);
   if (part_a_.size() < parts) {
     part_a_.resize(parts);
     part_b_.resize(parts);
@@ -112,11 +128,24 @@ void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split)
     part_a_[t].clear();
     part_b_[t].clear();
   }
-  on_each_thread(threads, [&](const ThreadPart me) {
-    find_pairs(w, static_cast<std::uint32_t>(ball_part_begin(split, me, n)),
-               static_cast<std::uint32_t>(ball_part_end(split, me, n)), part_a_[me.index], part_b_[me.index],
-               part_candidates_[me.index]);
-  });
+}
+
+void NeighbourList::find_part_pairs(const World& w, const ThreadPart& me, const BodySplit* split) {
+  const std::size_t n = w.balls.size(), t = me.index;
+  // Filled on this thread's stack (their storage kept between builds): the parts' vectors side by side would
+  // share cache lines, and every push_back writes its vector's end.
+  std::vector<std::uint32_t> a, b, candidates;
+  a.swap(part_a_[t]);
+  b.swap(part_b_[t]);
+  candidates.swap(part_candidates_[t]);
+  find_pairs(w, static_cast<std::uint32_t>(ball_part_begin(split, me, n)),
+             static_cast<std::uint32_t>(ball_part_end(split, me, n)), a, b, candidates);
+  part_a_[t].swap(a);
+  part_b_[t].swap(b);
+  part_candidates_[t].swap(candidates);
+}
+
+void NeighbourList::finish_rebuild(const World& w, std::size_t parts) {
   new_a_.clear();
   new_b_.clear();
   for (std::size_t t = 0; t < parts; ++t) {
@@ -139,10 +168,27 @@ void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split)
   b_.swap(new_b_);
   spring_.swap(new_spring_);
   rolling_.swap(new_rolling_);
-  position_at_build_ = pos;
+  position_at_build_ = w.balls.position;
   derive_wall_candidates(w);
   ++rebuilds_;
   cuts_.clear();
+}
+
+void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split) {
+  const auto parts = static_cast<std::size_t>(std::max(threads, 1));
+  begin_rebuild(w, parts);
+  on_each_thread(threads, [&](const ThreadPart me) { find_part_pairs(w, me, split); });
+  finish_rebuild(w, parts);
+}
+
+void NeighbourList::rebuild_part(const World& w, const ThreadPart& me, const BodySplit* split) {
+#pragma omp single
+  begin_rebuild(w, me.count);
+  // (the single's end is a barrier: the cells are binned before any thread searches them)
+  find_part_pairs(w, me, split);
+#pragma omp barrier
+#pragma omp single
+  finish_rebuild(w, me.count);
 }
 
 void NeighbourList::derive_wall_candidates(const World& w) {

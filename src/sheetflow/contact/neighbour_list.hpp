@@ -7,6 +7,7 @@
 
 #include "sheetflow/contact/cell_list.hpp"
 #include "sheetflow/parallel/body_split.hpp"
+#include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world.hpp"
 
 namespace sheetflow {
@@ -25,6 +26,9 @@ class NeighbourList {
   // search, each over the balls of its part of `split` if given (else an even cut); the list is the same
   // for any thread count.
   void rebuild(const World& world, int threads = 1, const BodySplit* split = nullptr);
+  // The same, called by every thread of a parallel region (Simulation's step in one region), each searching
+  // the pairs of its part of `split`; returns on every thread once the list is complete.
+  void rebuild_part(const World& world, const ThreadPart& me, const BodySplit* split);
   // Has a ball of [begin, end) moved more than half the skin since the last build (or was the list built for
   // other balls)? The skin check of update() for one thread's part of the balls, on the calling thread.
   bool moved_beyond_half_skin(const World& world, std::size_t begin, std::size_t end) const;
@@ -65,6 +69,11 @@ class NeighbourList {
 
  private:
   bool needs_rebuild(const World& world, int threads, const BodySplit* split) const;
+  // rebuild in three parts: the cells binned and `parts` part lists cleared; each part's pairs searched (any
+  // part on any thread); the parts joined in order and merged with the old list's springs.
+  void begin_rebuild(const World& world, std::size_t parts);
+  void find_part_pairs(const World& world, const ThreadPart& me, const BodySplit* split);
+  void finish_rebuild(const World& world, std::size_t parts);
   // The pairs (i, j), i in [i0, i1), of the binned balls, sorted by (i, j), into out_a and out_b.
   void find_pairs(const World& world, std::uint32_t i0, std::uint32_t i1, std::vector<std::uint32_t>& out_a,
                   std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const;

@@ -91,11 +91,11 @@ void Simulation::step_in_one_region() {
     if (fluid_) fluid_->concentration_part(world_, me, &body_split_);
 #pragma omp barrier
     if (moved.load(std::memory_order_relaxed)) {
+      // Rare (a ball moved half the skin): each thread searches its part of the balls; the list is the same
+      // for any thread count. Then the new cuts, on one thread.
+      list_.rebuild_part(world_, me, &body_split_);
 #pragma omp single
-      {  // rare (a ball moved half the skin): on one thread; the list is the same for any thread count
-        list_.rebuild(world_, 1, &body_split_);
-        list_.balanced_cuts(world_, static_cast<std::size_t>(threads));
-      }
+      list_.balanced_cuts(world_, static_cast<std::size_t>(threads));
     }
     if (fluid_ && me.index == 0) fluid_->sum_concentration();
     start_forces_with_gravity_range(world_, i0, i1);
