@@ -61,14 +61,13 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
   const Vec3* pos = balls.position.data();
   const double* radius = balls.radius.data();
   const std::uint32_t* body = balls.body.data();
-  const double* inv_mass = w.bodies.inv_mass.data();
   const std::uint32_t* items = cells_.items().data();
   const PeriodicImage image = w.box.image();
   out_a.clear();
   out_b.clear();
   for (std::uint32_t i = i0; i < i1; ++i) {
     const std::uint32_t body_i = body[i];
-    const bool frozen_i = inv_mass[body_i] == 0.0;
+    const bool frozen_i = w.bodies.frozen(body_i);
     const Vec3 pi = pos[i];
     const double ri = radius[i];
     int cx, cy, cz;
@@ -103,7 +102,7 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
         const double cut = ri + radius[j] + skin_;
         // j > i, another body, not both frozen, surfaces closer than the skin: all tested, none skipped.
         const bool keep = static_cast<int>(j > i) & static_cast<int>(body_j != body_i) &
-                          static_cast<int>(!(frozen_i && inv_mass[body_j] == 0.0)) &
+                          static_cast<int>(!(frozen_i && w.bodies.frozen(body_j))) &
                           static_cast<int>(norm2(image(pos[j] - pi)) < cut * cut);
         kept[n] = j;
         n += keep;
