@@ -214,13 +214,13 @@ namespace detail {
 // (Simulation::step). prepare: on one thread, before the region — the scratch sized for `threads`; returns the
 // pair cuts (the list's cache, refreshed by balanced_cuts after a rebuild).
 inline const std::vector<std::size_t>& prepare_threaded_contacts(World& w, NeighbourList& list, ContactScratch& s,
-                                                                 std::size_t threads) {
+                                                                 std::size_t threads, const BodySplit* split) {
   if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
   s.force.resize(threads);
   s.torque.resize(threads);
   s.stats.assign(threads, ContactStats{});
   s.span.assign(threads, {0, 0});
-  return list.balanced_cuts(w, threads);
+  return list.balanced_cuts(w, threads, split);
 }
 
 // On every thread of the team: its part of the pairs (cut by expected work, NeighbourList::balanced_cuts: a
@@ -254,8 +254,22 @@ void threaded_contacts_part(World& w, NeighbourList& list, WallHistory& wall_his
                                       : std::pair{body, body + 1};
     }
   }
-  std::fill(f.begin() + static_cast<std::ptrdiff_t>(span.first), f.begin() + static_cast<std::ptrdiff_t>(span.second), Vec3{});
-  std::fill(tq.begin() + static_cast<std::ptrdiff_t>(span.first), tq.begin() + static_cast<std::ptrdiff_t>(span.second), Vec3{});
+  // With the foreign bodies listed for this team and cut (NeighbourList::cut_foreign_bodies), a part zeroes and
+  // sums its own bodies within its span and only the listed ones of the others; otherwise the whole span.
+  const std::size_t i0 = part_begin(split, me, n), i1 = part_end(split, me, n);
+  const auto& foreign = list.cut_foreign_bodies();
+  const bool listed = as_planned && foreign.size() == used;
+  const auto zero = [&](std::size_t from, std::size_t to) {
+    if (from >= to) return;
+    std::fill(f.begin() + static_cast<std::ptrdiff_t>(from), f.begin() + static_cast<std::ptrdiff_t>(to), Vec3{});
+    std::fill(tq.begin() + static_cast<std::ptrdiff_t>(from), tq.begin() + static_cast<std::ptrdiff_t>(to), Vec3{});
+  };
+  if (listed) {
+    zero(std::max(i0, span.first), std::min(i1, span.second));
+    for (const std::uint32_t i : foreign[t]) f[i] = Vec3{}, tq[i] = Vec3{};
+  } else {
+    zero(span.first, span.second);
+  }
   s.span[t] = span;
   ContactStats mine;  // on this thread's stack: the parts' stats side by side would share cache lines
   accumulate_pairs<Rolling>(w, list, law, opt, dt, as_planned ? cuts[t] : me.begin(pairs),
@@ -263,13 +277,29 @@ void threaded_contacts_part(World& w, NeighbourList& list, WallHistory& wall_his
   accumulate_walls<Rolling>(w, list, wall_history, law, opt, dt, b0, b1, f.data(), tq.data(), mine);
   s.stats[t] = mine;
 #pragma omp barrier
-  const std::size_t i1 = part_end(split, me, n);
-  for (std::size_t i = part_begin(split, me, n); i < i1; ++i) {
-    for (std::size_t k = 0; k < used; ++k) {
-      if (i < s.span[k].first || i >= s.span[k].second) continue;  // part k touched no contact of body i
+  if (!listed) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      for (std::size_t k = 0; k < used; ++k) {
+        if (i < s.span[k].first || i >= s.span[k].second) continue;  // part k touched no contact of body i
+        bodies.force[i] += s.force[k][i];
+        bodies.torque[i] += s.torque[k][i];
+      }
+    }
+    return;
+  }
+  // Part by part in thread order, so that each body adds its parts' sums in the order above (a part skipped
+  // here holds zeros for that body: the same values).
+  for (std::size_t k = 0; k < used; ++k) {
+    const auto add = [&](std::size_t i) {
       bodies.force[i] += s.force[k][i];
       bodies.torque[i] += s.torque[k][i];
+    };
+    if (k == t) {
+      for (std::size_t i = std::max(i0, span.first); i < std::min(i1, span.second); ++i) add(i);
+      continue;
     }
+    const std::vector<std::uint32_t>& theirs = foreign[k];
+    for (auto it = std::lower_bound(theirs.begin(), theirs.end(), i0); it != theirs.end() && *it < i1; ++it) add(*it);
   }
 }
 
@@ -306,7 +336,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
     return stats;
   }
   const std::vector<std::size_t>& cuts =
-      detail::prepare_threaded_contacts(w, list, *scratch, static_cast<std::size_t>(threads));
+      detail::prepare_threaded_contacts(w, list, *scratch, static_cast<std::size_t>(threads), split);
 #pragma omp parallel num_threads(threads)
   detail::threaded_contacts_part<Rolling>(w, list, wall_history, law, opt, dt, *scratch, cuts, this_thread_part(),
                                           split);

@@ -191,6 +191,7 @@ void NeighbourList::rebuild_part(const World& w, const ThreadPart& me, const Bod
 }
 
 void NeighbourList::derive_wall_candidates(const World& w) {
+  foreign_split_.clear();  // the foreign bodies include the parts' wall contacts
   wall_balls_.resize(w.walls.size());
   const bool built = position_at_build_.size() == w.balls.size();
   for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
@@ -205,8 +206,12 @@ void NeighbourList::derive_wall_candidates(const World& w) {
   }
 }
 
-const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std::size_t parts) {
-  if (cuts_.size() == parts + 1 && cuts_.back() == a_.size()) return cuts_;
+const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std::size_t parts,
+                                                             const BodySplit* split) {
+  if (cuts_.size() == parts + 1 && cuts_.back() == a_.size()) {
+    list_foreign_bodies(w, parts, split);  // only if the split changed
+    return cuts_;
+  }
   const std::size_t n = a_.size();
   const bool built_here = position_at_build_.size() == w.balls.size();
   const PeriodicImage image = w.box.image();
@@ -235,7 +240,37 @@ const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std
     }
     if (lo < hi) cut_spans_[t] = {lo, hi};
   }
+  foreign_split_.clear();  // the cuts are new
+  list_foreign_bodies(w, parts, split);
   return cuts_;
+}
+
+void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const BodySplit* split) {
+  const std::size_t n = w.bodies.size(), nb = w.balls.size();
+  std::vector<std::size_t> key;
+  if (split) {
+    key.reserve(2 * parts + 2);
+    for (std::size_t t = 0; t <= parts; ++t) key.push_back(t < parts ? split->begin({t, parts}, n) : n);
+    for (std::size_t t = 0; t <= parts; ++t) key.push_back(t < parts ? split->ball_begin({t, parts}, nb) : nb);
+  }
+  if (key == foreign_split_ && foreign_.size() == (split ? parts : 0)) return;
+  foreign_split_ = std::move(key);
+  foreign_.assign(split ? parts : 0, {});
+  const auto& body = w.balls.body;
+  for (std::size_t t = 0; t < foreign_.size(); ++t) {
+    const std::size_t i0 = foreign_split_[t], i1 = foreign_split_[t + 1];
+    const std::size_t b0 = foreign_split_[parts + 1 + t], b1 = foreign_split_[parts + 2 + t];
+    std::vector<std::uint32_t>& out = foreign_[t];
+    const auto add = [&](std::uint32_t ball) {
+      if (body[ball] < i0 || body[ball] >= i1) out.push_back(body[ball]);
+    };
+    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) add(a_[p]), add(b_[p]);
+    for (const auto& near : wall_balls_)
+      for (const std::uint32_t ball : near)
+        if (ball >= b0 && ball < b1) add(ball);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
 }
 
 }  // namespace sheetflow

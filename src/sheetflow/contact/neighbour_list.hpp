@@ -58,11 +58,21 @@ class NeighbourList {
   // parts + 1 indices from 0 to size(). A pair whose balls overlapped at the last build weighs
   // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test). Computed from the
   // list and its build positions only, so it is the same after a checkpoint is restored.
-  const std::vector<std::size_t>& balanced_cuts(const World& world, std::size_t parts);
+  // With `split` (the step's cut of the bodies and balls among `parts` threads) it also lists each part's
+  // foreign bodies (cut_foreign_bodies).
+  const std::vector<std::size_t>& balanced_cuts(const World& world, std::size_t parts,
+                                                const BodySplit* split = nullptr);
   // With balanced_cuts (the same call computes both): for each part, the bodies [first, second) that its pairs
   // touch. In a bed numbered bottom-up a part's pairs reach only its own layers and one beyond, so the
   // threaded contact loop zeroes and sums this span of its force arrays, not every body.
   const std::vector<std::pair<std::size_t, std::size_t>>& cut_body_spans() const { return cut_spans_; }
+  // With balanced_cuts given a split: for each part, in increasing order, the bodies outside the part's own
+  // bodies that its pairs or its balls' wall contacts can touch (empty without a split). A few bodies out of
+  // place stretch a part's span over most of the other part's bodies, while it touches only a layer of them:
+  // the threaded contact loop zeroes and sums just these (docs/PERFORMANCE.md, session 25).
+  const std::vector<std::vector<std::uint32_t>>& cut_foreign_bodies() const { return foreign_; }
+  // The body and ball cuts the foreign bodies were listed for (parts + 1 of each; empty without a split).
+  const std::vector<std::size_t>& foreign_split() const { return foreign_split_; }
   void forget_cuts() { cuts_.clear(); }
   static constexpr std::size_t kContactPairWeight = 10;
   double skin() const { return skin_; }
@@ -94,6 +104,10 @@ class NeighbourList {
   std::uint64_t rebuilds_ = 0;
   std::vector<std::size_t> cuts_;  // cache of balanced_cuts; cleared by a rebuild or a restore
   std::vector<std::pair<std::size_t, std::size_t>> cut_spans_;  // [part]: bodies its pairs touch
+  std::vector<std::vector<std::uint32_t>> foreign_;  // [part]: bodies outside it that it touches
+  std::vector<std::size_t> foreign_split_;           // body cuts then ball cuts foreign_ was listed for
+  // foreign_ and foreign_split_ for the current cuts_ and `split`.
+  void list_foreign_bodies(const World& world, std::size_t parts, const BodySplit* split);
 };
 
 }  // namespace sheetflow

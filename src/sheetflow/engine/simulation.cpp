@@ -72,7 +72,9 @@ void Simulation::step_in_one_region() {
   const bool balls = has_balls();
   // On this thread, before the region: what the parts share (sizes, cuts, the fluid's forcing at t).
   const std::vector<std::size_t>* cuts = nullptr;
-  if (balls) cuts = &detail::prepare_threaded_contacts(world_, list_, contact_scratch_, static_cast<std::size_t>(threads));
+  if (balls)
+    cuts = &detail::prepare_threaded_contacts(world_, list_, contact_scratch_, static_cast<std::size_t>(threads),
+                                              &body_split_);
   if (fluid_) fluid_->prepare_exchange(world_, t, dt, threads);
   const std::size_t n = world_.bodies.size(), nb = world_.balls.size();
   std::atomic<bool> moved{false};
@@ -95,7 +97,7 @@ void Simulation::step_in_one_region() {
       // for any thread count. Then the new cuts, on one thread.
       list_.rebuild_part(world_, me, &body_split_);
 #pragma omp single
-      list_.balanced_cuts(world_, static_cast<std::size_t>(threads));
+      list_.balanced_cuts(world_, static_cast<std::size_t>(threads), &body_split_);
     }
     if (fluid_ && me.index == 0) fluid_->sum_concentration();
     start_forces_with_gravity_range(world_, i0, i1);
