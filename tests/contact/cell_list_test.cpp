@@ -51,6 +51,27 @@ TEST(CellList, ATinyGrainInALargeBoxGetsABoundedGridOfCellsAtLeastItsSize) {
   EXPECT_EQ(usual.nx(), 6);
   EXPECT_EQ(usual.ny(), 6);
   EXPECT_EQ(usual.nz(), 30);
+  EXPECT_EQ(usual.stencil(), 1);
+}
+
+TEST(CellList, TheNeighbourSearchScansHalfSizeCellsTwoAroundWhereFiveFitAcross) {
+  const Box box{{0.0, 0.0, 0.0}, {8.0e-3, 8.0e-3, 40.0e-3}};
+  CellList half;
+  half.configure(box, 1.3e-3, 2);  // 6 x 6 x 30 cells of the interaction range: halved
+  EXPECT_EQ(half.stencil(), 2);
+  EXPECT_EQ(half.nx(), 12);
+  EXPECT_EQ(half.ny(), 12);
+  EXPECT_EQ(half.nz(), 61);
+  EXPECT_GE(box.length_x() / half.nx(), 0.5 * 1.3e-3);
+  EXPECT_GE((box.hi.z - box.lo.z) / half.nz(), 0.5 * 1.3e-3);
+  // A grid held to kMaxCells keeps cells at least half the range and five across, or whole-range cells.
+  CellList bounded;
+  bounded.configure(Box{{0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}}, 1e-3, 2);
+  EXPECT_LE(std::int64_t{bounded.nx()} * bounded.ny() * bounded.nz(), CellList::kMaxCells);
+  EXPECT_GE(bounded.nx(), 2 * bounded.stencil() + 1);
+  EXPECT_GE(1.0 / bounded.nx(), 1e-3 / bounded.stencil());
+  // Too small for the range: refused as before, with the range in the message.
+  EXPECT_THROW(half.configure(Box{{0.0, 0.0, 0.0}, {3.0e-3, 8.0e-3, 8.0e-3}}, 1.3e-3, 2), std::invalid_argument);
 }
 
 }  // namespace

@@ -8,7 +8,22 @@
 
 namespace sheetflow {
 
-void CellList::configure(const Box& box, double min_cell_size) {
+void CellList::configure(const Box& box, double reach, int stencil) {
+  if (stencil > 1) {
+    configure(box, reach, 1);  // the checks and the sizes of whole-range cells, then halved where they fit
+    CellList half;
+    half.configure_cells(box, reach / stencil);
+    if (half.n_[0] >= 2 * stencil + 1 && half.n_[1] >= 2 * stencil + 1) {
+      *this = std::move(half);
+      stencil_ = stencil;
+    }
+    return;
+  }
+  configure_cells(box, reach);
+  stencil_ = 1;
+}
+
+void CellList::configure_cells(const Box& box, double min_cell_size) {
   const double len[3] = {box.length_x(), box.length_y(), box.hi.z - box.lo.z};
   for (int d = 0; d < 3; ++d) {
     // (1 + 1e-12): a length that is a whole number of cells up to round-off holds that number. At most 512,

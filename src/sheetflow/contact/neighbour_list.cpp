@@ -12,7 +12,7 @@ namespace sheetflow {
 void NeighbourList::configure(const World& w, double skin, double max_radius) {
   if (!(skin > 0.0)) throw std::invalid_argument("neighbour skin must be positive");
   skin_ = skin;
-  cells_.configure(w.box, 2.0 * max_radius + skin);
+  cells_.configure(w.box, 2.0 * max_radius + skin, 2);
   a_.clear();
   b_.clear();
   spring_.clear();
@@ -62,6 +62,10 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
   const double* radius = balls.radius.data();
   const std::uint32_t* body = balls.body.data();
   const std::uint32_t* items = cells_.items().data();
+  const Vec3* item_position = item_position_.data();
+  const double* item_radius = item_radius_.data();
+  const std::uint32_t* item_body = item_body_.data();
+  const std::uint8_t* item_frozen = item_frozen_.data();
   const PeriodicImage image = w.box.image();
   out_a.clear();
   out_b.clear();
@@ -74,21 +78,30 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
     cells_.coords(cells_.cell_of(w.box, pi), cx, cy, cz);
     // The neighbour cells' ranges of items, and room for all of them: each item is then written to the next
     // free slot and kept or not without a branch (half the items are j < i, and whether one is kept is a coin
-    // toss no predictor learns).
+    // toss no predictor learns). Cells along x are consecutive in the items: a row of the stencil is one range,
+    // or two where it wraps round the periodic x.
     int ranges = 0;
-    std::uint32_t range_begin[27], range_end[27];
+    std::uint32_t range_begin[kMaxRanges], range_end[kMaxRanges];
     std::size_t total = 0;
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= cells_.nz()) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = (cy + dy + cells_.ny()) % cells_.ny();
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int c = cells_.cell_index((cx + dx + cells_.nx()) % cells_.nx(), y, z);
-          range_begin[ranges] = cells_.start(c);
-          range_end[ranges] = cells_.start(c + 1);
-          total += range_end[ranges] - range_begin[ranges];
-          ++ranges;
+    const int nx = cells_.nx(), ny = cells_.ny(), around = cells_.stencil();
+    const auto add_range = [&](int first_cell, int last_cell) {
+      range_begin[ranges] = cells_.start(first_cell);
+      range_end[ranges] = cells_.start(last_cell + 1);
+      total += range_end[ranges] - range_begin[ranges];
+      ++ranges;
+    };
+    for (int z = std::max(cz - around, 0); z <= std::min(cz + around, cells_.nz() - 1); ++z) {
+      for (int dy = -around; dy <= around; ++dy) {
+        const int y = (cy + dy + ny) % ny;
+        const int x0 = cx - around, x1 = cx + around;  // nx >= 2 around + 1: each cell once
+        if (x0 < 0) {
+          add_range(cells_.cell_index(x0 + nx, y, z), cells_.cell_index(nx - 1, y, z));
+          add_range(cells_.cell_index(0, y, z), cells_.cell_index(x1, y, z));
+        } else if (x1 >= nx) {
+          add_range(cells_.cell_index(x0, y, z), cells_.cell_index(nx - 1, y, z));
+          add_range(cells_.cell_index(0, y, z), cells_.cell_index(x1 - nx, y, z));
+        } else {
+          add_range(cells_.cell_index(x0, y, z), cells_.cell_index(x1, y, z));
         }
       }
     }
@@ -98,12 +111,11 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
     for (int r = 0; r < ranges; ++r) {
       for (std::uint32_t k = range_begin[r]; k < range_end[r]; ++k) {
         const std::uint32_t j = items[k];
-        const std::uint32_t body_j = body[j];
-        const double cut = ri + radius[j] + skin_;
+        const double cut = ri + item_radius[k] + skin_;
         // j > i, another body, not both frozen, surfaces closer than the skin: all tested, none skipped.
-        const bool keep = static_cast<int>(j > i) & static_cast<int>(body_j != body_i) &
-                          static_cast<int>(!(frozen_i && w.bodies.frozen(body_j))) &
-                          static_cast<int>(norm2(image(pos[j] - pi)) < cut * cut);
+        const bool keep = static_cast<int>(j > i) & static_cast<int>(item_body[k] != body_i) &
+                          static_cast<int>(!(frozen_i && item_frozen[k] != 0)) &
+                          static_cast<int>(norm2(image(item_position[k] - pi)) < cut * cut);
         kept[n] = j;
         n += keep;
       }
@@ -118,6 +130,18 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
 // are the one-thread list exactly (sorted by (a, b)), whatever the thread count.
 void NeighbourList::begin_rebuild(const World& w, std::size_t parts) {
   cells_.bin(w.box, w.balls.position);
+  const std::vector<std::uint32_t>& items = cells_.items();
+  item_position_.resize(items.size());
+  item_radius_.resize(items.size());
+  item_body_.resize(items.size());
+  item_frozen_.resize(items.size());
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::uint32_t j = items[k];
+    item_position_[k] = w.balls.position[j];
+    item_radius_[k] = w.balls.radius[j];
+    item_body_[k] = w.balls.body[j];
+    item_frozen_[k] = w.bodies.frozen(w.balls.body[j]) ? 1 : 0;
+  }
   if (part_a_.size() < parts) {
     part_a_.resize(parts);
     part_b_.resize(parts);

@@ -89,7 +89,15 @@ class NeighbourList {
                   std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const;
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
+  // Item ranges a ball's search scans at most: two per row of the 5 x 5 stencil's 5 layers.
+  static constexpr int kMaxRanges = 2 * 5 * 5;
   CellList cells_;
+  // The binned balls' positions, radii, bodies and frozen flags in the cells' item order: the pair search reads
+  // each cell's balls in a row instead of from all over the ball arrays.
+  std::vector<Vec3> item_position_;
+  std::vector<double> item_radius_;
+  std::vector<std::uint32_t> item_body_;
+  std::vector<std::uint8_t> item_frozen_;
   double skin_ = 0.0;
   std::vector<std::uint32_t> a_, b_;
   std::vector<Vec3> spring_;
