@@ -271,14 +271,19 @@ const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std
 
 void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const BodySplit* split) {
   const std::size_t n = w.bodies.size(), nb = w.balls.size();
-  std::vector<std::size_t> key;
-  if (split) {
-    key.reserve(2 * parts + 2);
-    for (std::size_t t = 0; t <= parts; ++t) key.push_back(t < parts ? split->begin({t, parts}, n) : n);
-    for (std::size_t t = 0; t <= parts; ++t) key.push_back(t < parts ? split->ball_begin({t, parts}, nb) : nb);
-  }
-  if (key == foreign_split_ && foreign_.size() == (split ? parts : 0)) return;
-  foreign_split_ = std::move(key);
+  // The body cuts then the ball cuts of `split` for this team: entry k of 2 (parts + 1). Compared in place:
+  // this runs every step, and allocates only when the lists are made anew.
+  const auto cut = [&](std::size_t k) {
+    const std::size_t t = k % (parts + 1);
+    if (k <= parts) return t < parts ? split->begin({t, parts}, n) : n;
+    return t < parts ? split->ball_begin({t, parts}, nb) : nb;
+  };
+  const std::size_t keys = split ? 2 * (parts + 1) : 0;
+  bool same = foreign_split_.size() == keys && foreign_.size() == (split ? parts : 0);
+  for (std::size_t k = 0; k < keys && same; ++k) same = foreign_split_[k] == cut(k);
+  if (same) return;
+  foreign_split_.resize(keys);
+  for (std::size_t k = 0; k < keys; ++k) foreign_split_[k] = cut(k);
   foreign_.assign(split ? parts : 0, {});
   const auto& body = w.balls.body;
   for (std::size_t t = 0; t < foreign_.size(); ++t) {

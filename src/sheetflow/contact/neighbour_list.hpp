@@ -71,8 +71,6 @@ class NeighbourList {
   // place stretch a part's span over most of the other part's bodies, while it touches only a layer of them:
   // the threaded contact loop zeroes and sums just these (docs/PERFORMANCE.md, session 25).
   const std::vector<std::vector<std::uint32_t>>& cut_foreign_bodies() const { return foreign_; }
-  // The body and ball cuts the foreign bodies were listed for (parts + 1 of each; empty without a split).
-  const std::vector<std::size_t>& foreign_split() const { return foreign_split_; }
   void forget_cuts() { cuts_.clear(); }
   static constexpr std::size_t kContactPairWeight = 10;
   double skin() const { return skin_; }
