@@ -1,5 +1,6 @@
 // Shows how the threads' work is cut: bodies by mobile count (fixed bodies cost the integrator nothing) and
-// pairs by expected contact work (a touching pair costs ~10 rejected ones), each a plain function of the
+// pairs by expected contact work (a touching pair costs ~10 rejected ones, and a part's wall contacts count as
+// its work), each a plain function of the
 // state, so a run repeats bit for bit and a restored checkpoint cuts the same way.
 #include <gtest/gtest.h>
 
@@ -118,6 +119,36 @@ TEST(WorkSplit, PairsAreCutSoThatTouchingPairsWeighTenTimesTheOthers) {
   // Cached until the list is rebuilt; asking for another team size plans again.
   EXPECT_EQ(&list.balanced_cuts(w, 2), &cuts);
   EXPECT_EQ(list.balanced_cuts(w, 4).size(), 5u);
+}
+
+TEST(WorkSplit, EachPartsWallContactsCountInTheCutOfThePairs) {
+  // Two touching rows of 50 spheres along x (overlap 0.05 r): the first (bodies 0-49) resting on a floor, the
+  // second (50-99) high above it. The body split gives the first part the floor row, whose 50 wall contacts it
+  // computes besides its pairs: 100 touching pairs of weight 10 (each row closed periodically) and 50 wall
+  // contacts of weight 10 make 1 500, so the first part takes 25 pairs with its 500 of wall work, not 50.
+  const double pitch = 1.95 * r;
+  World w = testing::empty_world({0.0, 0.0, 0.0}, {50 * pitch, 8.0 * r, 16.0 * r});
+  w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
+  for (const double z : {0.95 * r, 10.0 * r})
+    for (int k = 0; k < 50; ++k) {
+      BodyInit init;
+      init.position = {pitch * (k + 0.5), 4.0 * r, z};
+      add_body(w, CompositeShape::sphere(r), 2650.0, init);
+    }
+  update_derived_state(w);
+  NeighbourList list;
+  list.configure(w, 0.4 * r, r);
+  list.rebuild(w);
+  ASSERT_EQ(list.size(), 100u);
+  ASSERT_EQ(list.wall_candidates(0).size(), 50u) << "the floor row";
+  BodySplit split;
+  split.plan(w.bodies, 2);
+  ASSERT_EQ(split.end(ThreadPart{0, 2}, w.bodies.size()), 50u);
+  EXPECT_EQ(list.balanced_cuts(w, 2, &split)[1], 25u);
+  // Without the split the wall work is not assigned to a part: the pairs alone are cut evenly.
+  EXPECT_EQ(list.balanced_cuts(w, 2)[1], 50u);
+  // And with it again (the cut follows the split it is asked for).
+  EXPECT_EQ(list.balanced_cuts(w, 2, &split)[1], 25u);
 }
 
 }  // namespace

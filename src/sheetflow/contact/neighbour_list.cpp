@@ -232,11 +232,9 @@ void NeighbourList::derive_wall_candidates(const World& w) {
 
 const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std::size_t parts,
                                                              const BodySplit* split) {
-  if (cuts_.size() == parts + 1 && cuts_.back() == a_.size()) {
-    list_foreign_bodies(w, parts, split);  // only if the split changed
-    return cuts_;
-  }
-  const std::size_t n = a_.size();
+  const bool same_split = listed_for(w, parts, split);
+  if (cuts_.size() == parts + 1 && cuts_.back() == a_.size() && same_split) return cuts_;
+  const std::size_t n = a_.size(), nb = w.balls.size();
   const bool built_here = position_at_build_.size() == w.balls.size();
   const PeriodicImage image = w.box.image();
   const auto weight = [&](std::size_t p) -> std::size_t {
@@ -245,14 +243,29 @@ const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std
     const bool touching = norm2(image(position_at_build_[b_[p]] - position_at_build_[a_[p]])) < reach * reach;
     return touching ? kContactPairWeight : 1;
   };
-  std::size_t total = 0;
+  // Each part also computes the wall contacts of its own balls (with the split), about a touching pair's work
+  // each: a bed on a floor has them all in the first part. The pairs are cut so that each part's pairs and wall
+  // contacts together come out even.
+  part_wall_work_.assign(parts + 1, 0);  // [part + 1]: the wall work of the parts before it
+  if (split)
+    for (const auto& near : wall_balls_)
+      for (std::size_t t = 0; t < parts; ++t) {
+        const ThreadPart part{t, parts};
+        const auto first = std::lower_bound(near.begin(), near.end(), split->ball_begin(part, nb));
+        const auto last = std::lower_bound(first, near.end(), split->ball_end(part, nb));
+        part_wall_work_[t + 1] += kContactPairWeight * static_cast<std::size_t>(last - first);
+      }
+  for (std::size_t t = 0; t < parts; ++t) part_wall_work_[t + 1] += part_wall_work_[t];
+  std::size_t total = part_wall_work_[parts];
   for (std::size_t p = 0; p < n; ++p) total += weight(p);
   cuts_.assign(parts + 1, n);
   cuts_[0] = 0;
+  // Cut k falls before the first pair at which the pairs so far and the walls of parts 0 .. k-1 reach k / parts of
+  // the work.
   std::size_t sum = 0, part = 1;
-  for (std::size_t p = 0; p < n && part < parts; ++p) {
-    sum += weight(p);
-    while (part < parts && sum * parts >= total * part) cuts_[part++] = p + 1;
+  for (std::size_t p = 0; p <= n && part < parts; ++p) {
+    while (part < parts && (sum + part_wall_work_[part]) * parts >= total * part) cuts_[part++] = p;
+    if (p < n) sum += weight(p);
   }
   cut_spans_.assign(parts, {0, 0});
   const auto& body = w.balls.body;
@@ -264,32 +277,40 @@ const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std
     }
     if (lo < hi) cut_spans_[t] = {lo, hi};
   }
-  foreign_split_.clear();  // the cuts are new
   list_foreign_bodies(w, parts, split);
   return cuts_;
 }
 
-void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const BodySplit* split) {
+bool NeighbourList::listed_for(const World& w, std::size_t parts, const BodySplit* split) const {
   const std::size_t n = w.bodies.size(), nb = w.balls.size();
   // The body cuts then the ball cuts of `split` for this team: entry k of 2 (parts + 1). Compared in place:
-  // this runs every step, and allocates only when the lists are made anew.
-  const auto cut = [&](std::size_t k) {
-    const std::size_t t = k % (parts + 1);
-    if (k <= parts) return t < parts ? split->begin({t, parts}, n) : n;
-    return t < parts ? split->ball_begin({t, parts}, nb) : nb;
-  };
+  // this runs every step.
   const std::size_t keys = split ? 2 * (parts + 1) : 0;
-  bool same = foreign_split_.size() == keys && foreign_.size() == (split ? parts : 0);
-  for (std::size_t k = 0; k < keys && same; ++k) same = foreign_split_[k] == cut(k);
-  if (same) return;
+  if (foreign_split_.size() != keys || foreign_.size() != (split ? parts : 0)) return false;
+  for (std::size_t k = 0; k < keys; ++k)
+    if (foreign_split_[k] != split_cut(*split, k, parts, n, nb)) return false;
+  return true;
+}
+
+std::size_t NeighbourList::split_cut(const BodySplit& split, std::size_t k, std::size_t parts, std::size_t n,
+                                     std::size_t nb) {
+  const std::size_t t = k % (parts + 1);
+  if (k <= parts) return t < parts ? split.begin({t, parts}, n) : n;
+  return t < parts ? split.ball_begin({t, parts}, nb) : nb;
+}
+
+void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const BodySplit* split) {
+  const std::size_t n = w.bodies.size(), nb = w.balls.size();
+  const std::size_t keys = split ? 2 * (parts + 1) : 0;
   foreign_split_.resize(keys);
-  for (std::size_t k = 0; k < keys; ++k) foreign_split_[k] = cut(k);
-  foreign_.assign(split ? parts : 0, {});
+  for (std::size_t k = 0; k < keys; ++k) foreign_split_[k] = split_cut(*split, k, parts, n, nb);
+  foreign_.resize(split ? parts : 0);
   const auto& body = w.balls.body;
   for (std::size_t t = 0; t < foreign_.size(); ++t) {
     const std::size_t i0 = foreign_split_[t], i1 = foreign_split_[t + 1];
     const std::size_t b0 = foreign_split_[parts + 1 + t], b1 = foreign_split_[parts + 2 + t];
     std::vector<std::uint32_t>& out = foreign_[t];
+    out.clear();
     const auto add = [&](std::uint32_t ball) {
       if (body[ball] < i0 || body[ball] >= i1) out.push_back(body[ball]);
     };

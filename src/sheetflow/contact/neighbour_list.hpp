@@ -56,8 +56,10 @@ class NeighbourList {
   std::size_t walls_listed() const { return wall_balls_.size(); }
   // Where to cut the pairs into `parts` contiguous ranges of about equal work for the threaded contact loop:
   // parts + 1 indices from 0 to size(). A pair whose balls overlapped at the last build weighs
-  // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test). Computed from the
-  // list and its build positions only, so it is the same after a checkpoint is restored.
+  // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test); with `split`, each
+  // part's balls' wall candidates weigh kContactPairWeight each too (the part computes their wall contacts), and
+  // the pairs are cut so that each part's sum comes out even. Computed from the list, its build positions and
+  // the split only, so it is the same after a checkpoint is restored.
   // With `split` (the step's cut of the bodies and balls among `parts` threads) it also lists each part's
   // foreign bodies (cut_foreign_bodies).
   const std::vector<std::size_t>& balanced_cuts(const World& world, std::size_t parts,
@@ -114,6 +116,12 @@ class NeighbourList {
   std::vector<std::size_t> foreign_split_;           // body cuts then ball cuts foreign_ was listed for
   // foreign_ and foreign_split_ for the current cuts_ and `split`.
   void list_foreign_bodies(const World& world, std::size_t parts, const BodySplit* split);
+  // Were cuts_ and foreign_ made for this team and `split` (its cuts as they are now)?
+  bool listed_for(const World& world, std::size_t parts, const BodySplit* split) const;
+  // Entry k of foreign_split_: the body cuts, then the ball cuts, of `split` for `parts`.
+  static std::size_t split_cut(const BodySplit& split, std::size_t k, std::size_t parts, std::size_t n,
+                               std::size_t nb);
+  std::vector<std::size_t> part_wall_work_;  // scratch of balanced_cuts
 };
 
 }  // namespace sheetflow
