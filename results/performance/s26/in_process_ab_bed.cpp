@@ -1,3 +1,6 @@
+// Session 26 record (docs/PERFORMANCE.md), not part of the build: bench/compare/compare_bed.cpp with its timed runs
+// replaced by ABBA blocks, switching a temporary global `g_ab_toggle` (then in neighbour_list.hpp: the wall work in
+// the pair cut on or off); built as an extra bench target linking sheetflow_core.
 // Settled-bed throughput of sheetflow for the cross-code comparison of bench/compare.sh (bench/compare/RESULTS.md).
 //
 //   sheetflow_compare_bed CASE.toml SETTLE_STEPS TIMED_STEPS REPEATS [SKIN_M]
