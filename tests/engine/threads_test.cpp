@@ -13,6 +13,7 @@
 #include "../testing/scene.hpp"
 #include "sheetflow/engine/simulation.hpp"
 #include "sheetflow/fluid/free_stream.hpp"
+#include "sheetflow/world/solid_volume_flux.hpp"
 
 namespace sheetflow {
 namespace {
@@ -108,6 +109,31 @@ TEST(Threads, TheStepInOneParallelRegionGivesTheStepOfARegionPerPassBitForBit) {
       EXPECT_EQ(a.fluid()->force_on_fixed_bodies_N(), b.fluid()->force_on_fixed_bodies_N()) << what;
     }
   }
+}
+
+// The grains' solid volume flux (the sheet-flow transport rate times the plan area), kept by the step: each thread
+// sums its own bodies inside the step and the parts are added in thread order. It must be the sum over the state
+// the step ends in, whatever the thread count and the form of the step.
+TEST(Threads, TheSolidVolumeFluxKeptByTheStepIsTheSumOverTheGrainsItEndsWith) {
+  for (const int threads : {1, 2, 3})
+    for (const bool one_region : {true, false}) {
+      ThreadedRun r = run_with_threads(threads, 0, /*wet=*/true, FluidVelocityAtGrain::cm_slab, one_region);
+      r.sim.keep_solid_volume_flux();
+      const Bodies& b = r.sim.world().bodies;
+      double largest = 0.0;
+      for (int block = 0; block < 30; ++block) {
+        r.sim.run_steps(1 + block % 7);
+        const Vec3 kept = r.sim.solid_volume_flux(), state = solid_volume_flux(b, 0, b.size());
+        largest = std::max(largest, norm(state));
+        if (threads == 1)
+          EXPECT_EQ(kept, state) << "one thread adds the bodies in index order, step " << r.sim.world().step;
+        else
+          EXPECT_LT(norm(kept - state), 1e-12 * norm(state) + 1e-30)
+              << threads << " threads, " << (one_region ? "one region" : "a region per pass") << ", step "
+              << r.sim.world().step;
+      }
+      EXPECT_GT(largest, 0.0) << "the grains move";
+    }
 }
 
 void expect_one_and_two_threads_alike_under_a_wave(FluidVelocityAtGrain rule, int steps = 15000) {

@@ -8,6 +8,7 @@
 
 #include "sheetflow/dynamics/gravity.hpp"
 #include "sheetflow/dynamics/rigid_body_integrator.hpp"
+#include "sheetflow/world/solid_volume_flux.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -43,6 +44,11 @@ void Simulation::compute_forces(double step_dt, double t) {
   if (fluid_) fluid_->exchange(world_, t, step_dt, options_.threads, &body_split_);
 }
 
+void Simulation::keep_solid_volume_flux() {
+  keep_flux_ = true;
+  solid_volume_flux_ = sheetflow::solid_volume_flux(world_.bodies, 0, world_.bodies.size());
+}
+
 void Simulation::refresh_forces() {
   update_derived_state(world_);
   plan_body_split();
@@ -62,6 +68,7 @@ void Simulation::step() {
   if (has_balls()) list_.update(world_, threads, &body_split_);
   compute_forces(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true, &body_split_);
+  if (keep_flux_) solid_volume_flux_ = sheetflow::solid_volume_flux(world_.bodies, 0, world_.bodies.size());
   world_.time += dt;
   ++world_.step;
 }
@@ -77,6 +84,7 @@ void Simulation::step_in_one_region() {
                                               &body_split_);
   if (fluid_) fluid_->prepare_exchange(world_, t, dt, threads);
   const std::size_t n = world_.bodies.size(), nb = world_.balls.size();
+  if (keep_flux_) flux_parts_.assign(static_cast<std::size_t>(threads), Vec3{});
   std::atomic<bool> moved{false};
 #pragma omp parallel num_threads(threads)
   {
@@ -115,8 +123,13 @@ void Simulation::step_in_one_region() {
     // the kick.
     const bool kick_part = !fluid_ || fluid_->forces_part(world_, t, dt, me, &body_split_);
     if (kick_part) kick_range(world_.bodies, 0.5 * dt, /*refresh_angular_velocity=*/true, i0, i1);
+    if (keep_flux_) flux_parts_[me.index] = sheetflow::solid_volume_flux(world_.bodies, i0, i1);
   }
   if (balls) stats_ = detail::merged_contact_stats(contact_scratch_);
+  if (keep_flux_) {
+    solid_volume_flux_ = Vec3{};
+    for (const Vec3& part : flux_parts_) solid_volume_flux_ += part;
+  }
   if (fluid_) fluid_->finish_exchange(world_);
   world_.time += dt;
   ++world_.step;

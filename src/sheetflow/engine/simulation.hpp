@@ -5,6 +5,7 @@
 #include <optional>
 #include <type_traits>
 #include <variant>
+#include <vector>
 
 #include "sheetflow/contact/contact_forces.hpp"
 #include "sheetflow/contact/laws/hertz_mindlin.hpp"
@@ -57,6 +58,12 @@ class Simulation {
   // EngineOptions::one_region_per_step after construction (benchmarks and tests compare the two; the same bits).
   void set_one_region_per_step(bool on) { options_.one_region_per_step = on; }
   const ContactStats& contact_stats() const { return stats_; }
+  // From now on, keep the grains' solid volume flux, sum of V_i v_i over the mobile bodies (m^3 m/s), at the end
+  // of every step: with threads, each sums its own bodies inside the step (a pass over state in its own cache)
+  // and the parts are added in thread order, instead of one thread reading every body after the step.
+  void keep_solid_volume_flux();
+  // That flux for the current state (keep_solid_volume_flux first).
+  Vec3 solid_volume_flux() const { return solid_volume_flux_; }
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
   const FluidCoupling* fluid() const { return fluid_ ? &*fluid_ : nullptr; }
@@ -97,6 +104,9 @@ class Simulation {
   ContactScratch contact_scratch_;
   BodySplit body_split_;
   ContactStats stats_;
+  bool keep_flux_ = false;
+  Vec3 solid_volume_flux_{};
+  std::vector<Vec3> flux_parts_;  // [thread]
   std::optional<FluidCoupling> fluid_;
 };
 

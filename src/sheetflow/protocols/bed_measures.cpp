@@ -5,15 +5,12 @@
 #include <cmath>
 
 #include "sheetflow/coupling/slab_concentration.hpp"
+#include "sheetflow/world/solid_volume_flux.hpp"
 
 namespace sheetflow {
 
 double transport_rate_m2_per_s(const World& w) {
-  const Bodies& b = w.bodies;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < b.size(); ++i)
-    if (!b.frozen(i)) sum += b.volume[i] * b.velocity[i].x;
-  return sum / w.box.plan_area();
+  return solid_volume_flux(w.bodies, 0, w.bodies.size()).x / w.box.plan_area();
 }
 
 BedLevels bed_levels(const World& w, const BedLevelSettings& s, double u_inf, double scale) {

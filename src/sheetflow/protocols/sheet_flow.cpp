@@ -88,12 +88,15 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
   const auto stop_step = control.stop_at_s > 0.0
                              ? std::min(total_steps, static_cast<std::uint64_t>(std::llround(control.stop_at_s / dt)))
                              : total_steps;
+  // q(t), kept by the engine at the end of every step (summed by each thread over its own bodies).
+  sim.keep_solid_volume_flux();
+  const auto rate = [&]() { return sim.solid_volume_flux().x / sim.world().box.plan_area(); };
   const auto sample = [&]() {
     FluxSample f;
     f.time_s = sim.world().time;
     f.phase = (f.time_s - forcing_start) / T;
     f.free_stream_m_per_s = fluid->free_stream().velocity_m_per_s(f.time_s);
-    f.transport_rate_m2_per_s = transport_rate_m2_per_s(sim.world());
+    f.transport_rate_m2_per_s = rate();
     f.levels = bed_levels(sim.world(), s.levels, f.free_stream_m_per_s, s.velocity_scale_m_per_s);
     sink.flux(sim, f);
   };
@@ -106,7 +109,7 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
     c.scored = p >= s.discarded_periods;
   };
   if (!control.resume) {
-    st.q_prev = transport_rate_m2_per_s(sim.world());
+    st.q_prev = rate();
     sample();
     open(st.half, 0, "first_half", forcing_start);
     open(st.period, 0, "period", forcing_start);
@@ -125,10 +128,10 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
     sim.step();
     const std::uint64_t done = ++st.step;
     const bool forcing = done > settle_steps;
-    if (done == settle_steps) st.q_prev = transport_rate_m2_per_s(sim.world());
+    if (done == settle_steps) st.q_prev = rate();
     if (forcing) {
       const std::uint64_t k = done - settle_steps;  // forcing steps done
-      const double q = transport_rate_m2_per_s(sim.world());
+      const double q = rate();
       const double dq = 0.5 * (q + st.q_prev) * dt;
       st.q_prev = q;
       st.half.transport_m2 += dq;
