@@ -62,7 +62,8 @@ class Simulation {
   // of every step: with threads, each sums its own bodies inside the step (a pass over state in its own cache)
   // and the parts are added in thread order, instead of one thread reading every body after the step.
   void keep_solid_volume_flux();
-  // That flux for the current state (keep_solid_volume_flux first).
+  // That flux at the end of the last step, or at keep_solid_volume_flux() if no step has come since (a world
+  // edited from outside is not summed again before the next step).
   Vec3 solid_volume_flux() const { return solid_volume_flux_; }
   const NeighbourList& neighbours() const { return list_; }
   Energies energies() const;
