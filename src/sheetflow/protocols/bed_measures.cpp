@@ -5,12 +5,11 @@
 #include <cmath>
 
 #include "sheetflow/coupling/slab_concentration.hpp"
-#include "sheetflow/world/solid_volume_flux.hpp"
 
 namespace sheetflow {
 
-double transport_rate_m2_per_s(const World& w) {
-  return solid_volume_flux(w.bodies, 0, w.bodies.size()).x / w.box.plan_area();
+double transport_rate_m2_per_s(const Vec3& solid_volume_flux, const Box& box) {
+  return solid_volume_flux.x / box.plan_area();
 }
 
 BedLevels bed_levels(const World& w, const BedLevelSettings& s, double u_inf, double scale) {

@@ -8,8 +8,10 @@
 
 namespace sheetflow {
 
-// q = (1/A) Σ V_p u_{s,x} over the mobile bodies: volume transport per unit width, m²/s (SPEC §7).
-double transport_rate_m2_per_s(const World& w);
+// q = (1/A) Σ V_p u_{s,x} over the mobile bodies: volume transport per unit width, m²/s (SPEC §7), from their
+// solid volume flux Σ V_p u_p (m³ m/s: world/solid_volume_flux.hpp, or Simulation::solid_volume_flux) and the box's
+// plan area A.
+double transport_rate_m2_per_s(const Vec3& solid_volume_flux, const Box& box);
 
 struct BedLevels {
   double bed_surface_m = 0.0;     // top of the highest bin with c ≥ bed_concentration

@@ -90,7 +90,7 @@ SheetFlowResult run_sheet_flow(Simulation& sim, const SheetFlowSettings& s, Shee
                              : total_steps;
   // q(t), kept by the engine at the end of every step (summed by each thread over its own bodies).
   sim.keep_solid_volume_flux();
-  const auto rate = [&]() { return sim.solid_volume_flux().x / sim.world().box.plan_area(); };
+  const auto rate = [&]() { return transport_rate_m2_per_s(sim.solid_volume_flux(), sim.world().box); };
   const auto sample = [&]() {
     FluxSample f;
     f.time_s = sim.world().time;
