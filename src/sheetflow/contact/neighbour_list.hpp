@@ -113,7 +113,7 @@ class NeighbourList {
   std::vector<std::size_t> cuts_;  // cache of balanced_cuts; cleared by a rebuild or a restore
   std::vector<std::pair<std::size_t, std::size_t>> cut_spans_;  // [part]: bodies its pairs touch
   std::vector<std::vector<std::uint32_t>> foreign_;  // [part]: bodies outside it that it touches
-  std::vector<std::size_t> foreign_split_;           // body cuts then ball cuts foreign_ was listed for
+  std::vector<std::size_t> foreign_split_;           // body then ball cuts of the split cuts_, foreign_ are for
   // foreign_ and foreign_split_ for the current cuts_ and `split`.
   void list_foreign_bodies(const World& world, std::size_t parts, const BodySplit* split);
   // Were cuts_ and foreign_ made for this team and `split` (its cuts as they are now)?
