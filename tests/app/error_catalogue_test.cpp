@@ -119,10 +119,10 @@ TEST(ErrorCatalogue, ACheckpointThatIsDamagedForeignOrMissingItsOutputsIsRefused
   bytes.replace(bytes.find(version), version.size(), "0.0.9");
   write_text(dir / "out" / "checkpoint.bin", bytes);
   EXPECT_EQ(resume_error(dir), error +
-                                   "out/checkpoint.bin: written by sheetflow 0.0.9 (checkpoint format 4); this is "
+                                   "out/checkpoint.bin: written by sheetflow 0.0.9 (checkpoint format 3); this is "
                                    "sheetflow " +
                                    version +
-                                   " (format 4). Continue it with the program that wrote "
+                                   " (format 3). Continue it with the program that wrote "
                                    "it, or start the run again with --overwrite\n");
 
   std::string format_1(8, '\0');  // the length of the magic string, little-endian, then the string
@@ -132,7 +132,7 @@ TEST(ErrorCatalogue, ACheckpointThatIsDamagedForeignOrMissingItsOutputsIsRefused
                                    "out/checkpoint.bin: a checkpoint of an earlier sheetflow (format 1); this is "
                                    "sheetflow " +
                                    version +
-                                   " (format 4). Continue it with the program that wrote "
+                                   " (format 3). Continue it with the program that wrote "
                                    "it, or start the run again with --overwrite\n");
 
   write_text(dir / "out" / "checkpoint.bin", "not a checkpoint at all, just some text\n");

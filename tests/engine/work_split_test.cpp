@@ -151,26 +151,5 @@ TEST(WorkSplit, EachPartsWallContactsCountInTheCutOfThePairs) {
   EXPECT_EQ(list.balanced_cuts(w, 2, &split)[1], 25u);
 }
 
-TEST(WorkSplit, ARecutWeighsThePairsByTheContactsOfTheMomentNotOfTheLastBuild) {
-  // 100 spheres 0.2 r apart along a periodic row (skin 0.4 r): 100 pairs, none touching at the build, cut in
-  // half. Then the first 50 close up to overlap 0.05 r (the list is not rebuilt: the pairs are the same) and
-  // the recut weighs their 49 touching pairs 10 each: 49 * 10 + 51 = 541 in all, half of it (270.5) reached
-  // after pair 27 (10 k + 1 for k >= 1, counting pair 0 with the periodic pair (0, 99) listed second).
-  World w = fixed_then_mobile(0, 100, 0.2 * r);
-  NeighbourList list;
-  list.configure(w, 0.4 * r, r);
-  list.rebuild(w);
-  ASSERT_EQ(list.size(), 100u);
-  EXPECT_EQ(list.balanced_cuts(w, 2)[1], 50u);
-  for (std::size_t i = 0; i < 50; ++i) w.bodies.position[i].x = 1.95 * r * (static_cast<double>(i) + 0.5);
-  update_derived_state(w);
-  EXPECT_EQ(list.balanced_cuts(w, 2)[1], 50u) << "the last build's cut is kept until a rebuild or a recut";
-  list.recut_by_current_contacts(w, 2);
-  EXPECT_EQ(list.balanced_cuts(w, 2)[1], 28u) << "the recut is kept";
-  // A rebuild cuts from its own positions again, which are now the moment's.
-  list.rebuild(w);
-  EXPECT_EQ(list.balanced_cuts(w, 2)[1], 28u);
-}
-
 }  // namespace
 }  // namespace sheetflow

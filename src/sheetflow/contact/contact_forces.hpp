@@ -215,7 +215,7 @@ namespace detail {
 // pair cuts (the list's cache, refreshed by balanced_cuts after a rebuild).
 inline const std::vector<std::size_t>& prepare_threaded_contacts(World& w, NeighbourList& list, ContactScratch& s,
                                                                  std::size_t threads, const BodySplit* split) {
-  list.list_new_walls(w);
+  if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
   s.force.resize(threads);
   s.torque.resize(threads);
   s.stats.assign(threads, ContactStats{});
@@ -326,7 +326,7 @@ ContactStats add_contact_forces(World& w, NeighbourList& list, WallHistory& wall
                                 int threads = 1, const BodySplit* split = nullptr) {
   auto& bodies = w.bodies;
   if (threads <= 1 || scratch == nullptr) {
-    list.list_new_walls(w);
+    if (list.walls_listed() != w.walls.size()) list.derive_wall_candidates(w);  // walls added since the build
     ContactStats stats;
     detail::accumulate_pairs<Rolling>(w, list, law, opt, dt, 0, list.size(), bodies.force.data(),
                                       bodies.torque.data(), stats);

@@ -194,7 +194,7 @@ void NeighbourList::finish_rebuild(const World& w, std::size_t parts) {
   position_at_build_ = w.balls.position;
   derive_wall_candidates(w);
   ++rebuilds_;
-  forget_cuts();
+  cuts_.clear();
 }
 
 void NeighbourList::rebuild(const World& w, int threads, const BodySplit* split) {
@@ -215,7 +215,7 @@ void NeighbourList::rebuild_part(const World& w, const ThreadPart& me, const Bod
 }
 
 void NeighbourList::derive_wall_candidates(const World& w) {
-  cut_lists_current_ = false;  // the foreign bodies include the parts' wall contacts
+  foreign_split_.clear();  // the foreign bodies include the parts' wall contacts
   wall_balls_.resize(w.walls.size());
   const bool built = position_at_build_.size() == w.balls.size();
   for (std::size_t wi = 0; wi < w.walls.size(); ++wi) {
@@ -232,25 +232,15 @@ void NeighbourList::derive_wall_candidates(const World& w) {
 
 const std::vector<std::size_t>& NeighbourList::balanced_cuts(const World& w, std::size_t parts,
                                                              const BodySplit* split) {
-  if (!(cuts_.size() == parts + 1 && cuts_.back() == a_.size() && cut_for(w, parts, split)))
-    cut_pairs(w, parts, split, position_at_build_);
-  if (!cut_lists_current_) list_cut_bodies(w, parts);
-  return cuts_;
-}
-
-void NeighbourList::recut_by_current_contacts(const World& w, std::size_t parts, const BodySplit* split) {
-  cut_pairs(w, parts, split, w.balls.position);
-  list_cut_bodies(w, parts);
-}
-
-void NeighbourList::cut_pairs(const World& w, std::size_t parts, const BodySplit* split, const std::vector<Vec3>& at) {
+  const bool same_split = listed_for(w, parts, split);
+  if (cuts_.size() == parts + 1 && cuts_.back() == a_.size() && same_split) return cuts_;
   const std::size_t n = a_.size(), nb = w.balls.size();
-  const bool placed = at.size() == nb;
+  const bool built_here = position_at_build_.size() == w.balls.size();
   const PeriodicImage image = w.box.image();
   const auto weight = [&](std::size_t p) -> std::size_t {
-    if (!placed) return 1;
+    if (!built_here) return 1;
     const double reach = w.balls.radius[a_[p]] + w.balls.radius[b_[p]];
-    const bool touching = norm2(image(at[b_[p]] - at[a_[p]])) < reach * reach;
+    const bool touching = norm2(image(position_at_build_[b_[p]] - position_at_build_[a_[p]])) < reach * reach;
     return touching ? kContactPairWeight : 1;
   };
   // Each part also computes the wall contacts of its own balls (with the split), about a touching pair's work
@@ -277,20 +267,28 @@ void NeighbourList::cut_pairs(const World& w, std::size_t parts, const BodySplit
     while (part < parts && (sum + part_wall_work_[part]) * parts >= total * part) cuts_[part++] = p;
     if (p < n) sum += weight(p);
   }
-  const std::size_t keys = split ? 2 * (parts + 1) : 0;
-  cut_split_.resize(keys);
-  for (std::size_t k = 0; k < keys; ++k) cut_split_[k] = split_cut(*split, k, parts, w.bodies.size(), nb);
-  cut_lists_current_ = false;
+  cut_spans_.assign(parts, {0, 0});
+  const auto& body = w.balls.body;
+  for (std::size_t t = 0; t < parts; ++t) {
+    std::size_t lo = w.bodies.size(), hi = 0;
+    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) {
+      lo = std::min<std::size_t>({lo, body[a_[p]], body[b_[p]]});
+      hi = std::max<std::size_t>({hi, body[a_[p]] + std::size_t{1}, body[b_[p]] + std::size_t{1}});
+    }
+    if (lo < hi) cut_spans_[t] = {lo, hi};
+  }
+  list_foreign_bodies(w, parts, split);
+  return cuts_;
 }
 
-bool NeighbourList::cut_for(const World& w, std::size_t parts, const BodySplit* split) const {
+bool NeighbourList::listed_for(const World& w, std::size_t parts, const BodySplit* split) const {
   const std::size_t n = w.bodies.size(), nb = w.balls.size();
   // The body cuts then the ball cuts of `split` for this team: entry k of 2 (parts + 1). Compared in place:
   // this runs every step.
   const std::size_t keys = split ? 2 * (parts + 1) : 0;
-  if (cut_split_.size() != keys) return false;
+  if (foreign_split_.size() != keys || foreign_.size() != (split ? parts : 0)) return false;
   for (std::size_t k = 0; k < keys; ++k)
-    if (cut_split_[k] != split_cut(*split, k, parts, n, nb)) return false;
+    if (foreign_split_[k] != split_cut(*split, k, parts, n, nb)) return false;
   return true;
 }
 
@@ -301,22 +299,16 @@ std::size_t NeighbourList::split_cut(const BodySplit& split, std::size_t k, std:
   return t < parts ? split.ball_begin({t, parts}, nb) : nb;
 }
 
-void NeighbourList::list_cut_bodies(const World& w, std::size_t parts) {
+void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const BodySplit* split) {
+  const std::size_t n = w.bodies.size(), nb = w.balls.size();
+  const std::size_t keys = split ? 2 * (parts + 1) : 0;
+  foreign_split_.resize(keys);
+  for (std::size_t k = 0; k < keys; ++k) foreign_split_[k] = split_cut(*split, k, parts, n, nb);
+  foreign_.resize(split ? parts : 0);
   const auto& body = w.balls.body;
-  cut_spans_.assign(parts, {0, 0});
-  for (std::size_t t = 0; t < parts; ++t) {
-    std::size_t lo = w.bodies.size(), hi = 0;
-    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) {
-      lo = std::min<std::size_t>({lo, body[a_[p]], body[b_[p]]});
-      hi = std::max<std::size_t>({hi, body[a_[p]] + std::size_t{1}, body[b_[p]] + std::size_t{1}});
-    }
-    if (lo < hi) cut_spans_[t] = {lo, hi};
-  }
-  // The foreign bodies, with a split only (cut_split_ holds its cuts).
-  foreign_.resize(cut_split_.empty() ? 0 : parts);
   for (std::size_t t = 0; t < foreign_.size(); ++t) {
-    const std::size_t i0 = cut_split_[t], i1 = cut_split_[t + 1];
-    const std::size_t b0 = cut_split_[parts + 1 + t], b1 = cut_split_[parts + 2 + t];
+    const std::size_t i0 = foreign_split_[t], i1 = foreign_split_[t + 1];
+    const std::size_t b0 = foreign_split_[parts + 1 + t], b1 = foreign_split_[parts + 2 + t];
     std::vector<std::uint32_t>& out = foreign_[t];
     out.clear();
     const auto add = [&](std::uint32_t ball) {
@@ -329,7 +321,6 @@ void NeighbourList::list_cut_bodies(const World& w, std::size_t parts) {
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }
-  cut_lists_current_ = true;
 }
 
 }  // namespace sheetflow

@@ -54,29 +54,16 @@ class NeighbourList {
   // wall_candidates from the build positions (after a rebuild, and after a checkpoint restores them).
   void derive_wall_candidates(const World& world);
   std::size_t walls_listed() const { return wall_balls_.size(); }
-  // After walls were added to the world since the last build: their candidates listed, and the pairs cut again
-  // (each part's wall contacts count in the cut).
-  void list_new_walls(const World& world) {
-    if (walls_listed() == world.walls.size()) return;
-    derive_wall_candidates(world);
-    forget_cuts();
-  }
   // Where to cut the pairs into `parts` contiguous ranges of about equal work for the threaded contact loop:
   // parts + 1 indices from 0 to size(). A pair whose balls overlapped at the last build weighs
   // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test); with `split`, each
   // part's balls' wall candidates weigh kContactPairWeight each too (the part computes their wall contacts), and
   // the pairs are cut so that each part's sum comes out even. Computed from the list, its build positions and
-  // the split only; kept until a rebuild, a recut or another team or split asks for others.
+  // the split only, so it is the same after a checkpoint is restored.
   // With `split` (the step's cut of the bodies and balls among `parts` threads) it also lists each part's
   // foreign bodies (cut_foreign_bodies).
   const std::vector<std::size_t>& balanced_cuts(const World& world, std::size_t parts,
                                                 const BodySplit* split = nullptr);
-  // The cuts of balanced_cuts made again now, a pair weighing by whether its balls touch at their current
-  // positions instead of at the last build. Between rebuilds a compacting bed gains contacts the last build did
-  // not see, and a cut made then gives one thread the larger share (docs/PERFORMANCE.md, session 27). Kept until
-  // the next rebuild, recut or change of team; saved in a checkpoint with the list (the cut sets the order of
-  // the threads' sums, so a resumed run needs the same one).
-  void recut_by_current_contacts(const World& world, std::size_t parts, const BodySplit* split = nullptr);
   // With balanced_cuts (the same call computes both): for each part, the bodies [first, second) that its pairs
   // touch. In a bed numbered bottom-up a part's pairs reach only its own layers and one beyond, so the
   // threaded contact loop zeroes and sums this span of its force arrays, not every body.
@@ -86,10 +73,7 @@ class NeighbourList {
   // place stretch a part's span over most of the other part's bodies, while it touches only a layer of them:
   // the threaded contact loop zeroes and sums just these (docs/PERFORMANCE.md, session 25).
   const std::vector<std::vector<std::uint32_t>>& cut_foreign_bodies() const { return foreign_; }
-  void forget_cuts() {
-    cuts_.clear();
-    cut_lists_current_ = false;
-  }
+  void forget_cuts() { cuts_.clear(); }
   static constexpr std::size_t kContactPairWeight = 10;
   double skin() const { return skin_; }
 
@@ -126,19 +110,15 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> part_a_, part_b_, part_candidates_;  // [thread]
   std::vector<Vec3> new_spring_, new_rolling_;
   std::uint64_t rebuilds_ = 0;
-  std::vector<std::size_t> cuts_;  // of balanced_cuts or the last recut; cleared by a rebuild; checkpointed
-  std::vector<std::size_t> cut_split_;  // body then ball cuts of the split cuts_ were made for; checkpointed
+  std::vector<std::size_t> cuts_;  // cache of balanced_cuts; cleared by a rebuild or a restore
   std::vector<std::pair<std::size_t, std::size_t>> cut_spans_;  // [part]: bodies its pairs touch
   std::vector<std::vector<std::uint32_t>> foreign_;  // [part]: bodies outside it that it touches
-  bool cut_lists_current_ = false;  // cut_spans_ and foreign_ are those of cuts_, cut_split_ and the walls' balls
-  // cuts_ and cut_split_ for this team and `split`, each pair weighing by whether its balls overlap at `at`
-  // (positions of every ball; else all weigh 1).
-  void cut_pairs(const World& world, std::size_t parts, const BodySplit* split, const std::vector<Vec3>& at);
-  // cut_spans_ and foreign_ of cuts_ and cut_split_.
-  void list_cut_bodies(const World& world, std::size_t parts);
-  // Were cuts_ made for this team and `split` (its cuts as they are now)?
-  bool cut_for(const World& world, std::size_t parts, const BodySplit* split) const;
-  // Entry k of cut_split_: the body cuts, then the ball cuts, of `split` for `parts`.
+  std::vector<std::size_t> foreign_split_;           // body then ball cuts of the split cuts_, foreign_ are for
+  // foreign_ and foreign_split_ for the current cuts_ and `split`.
+  void list_foreign_bodies(const World& world, std::size_t parts, const BodySplit* split);
+  // Were cuts_ and foreign_ made for this team and `split` (its cuts as they are now)?
+  bool listed_for(const World& world, std::size_t parts, const BodySplit* split) const;
+  // Entry k of foreign_split_: the body cuts, then the ball cuts, of `split` for `parts`.
   static std::size_t split_cut(const BodySplit& split, std::size_t k, std::size_t parts, std::size_t n,
                                std::size_t nb);
   std::vector<std::size_t> part_wall_work_;  // scratch of balanced_cuts

@@ -57,16 +57,9 @@ void Simulation::refresh_forces() {
   compute_forces(0.0, world_.time);
 }
 
-void Simulation::recut_pairs_if_due() {
-  const std::uint64_t every = options_.recut_pairs_every_steps;
-  if (!has_balls() || every == 0 || world_.step % every != 0) return;
-  list_.recut_by_current_contacts(world_, static_cast<std::size_t>(options_.threads), &body_split_);
-}
-
 void Simulation::step() {
   const double dt = options_.dt;
   const int threads = options_.threads;
-  if (threads > 1) recut_pairs_if_due();
   if (threads > 1 && options_.one_region_per_step) return step_in_one_region();
   // Kick and drift stay separate passes: fused, each body's work becomes one long dependency chain and the
   // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).

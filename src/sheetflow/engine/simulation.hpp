@@ -31,11 +31,6 @@ struct EngineOptions {
   // opens its own region, as before session 17). The same arithmetic in the same order either way, bit for
   // bit; one region starts the team once per step instead of seven times (docs/PERFORMANCE.md, session 17).
   bool one_region_per_step = true;
-  // threads > 1: the pairs are cut between the threads again every this many steps (at steps that are multiples
-  // of it, from the contacts of the moment), not only at rebuilds, which a compacting bed may go without for
-  // tens of thousands of steps (docs/PERFORMANCE.md, session 27); 0: only at rebuilds. Repeatable bit for bit
-  // for a given value, and resumable (the cut is checkpointed).
-  std::uint64_t recut_pairs_every_steps = 1000;
 };
 
 struct Energies {
@@ -86,8 +81,6 @@ class Simulation {
   void compute_forces(double step_dt, double t_s);
   // step() with threads > 1 and one_region_per_step.
   void step_in_one_region();
-  // At the start of a step with threads > 1: the pairs cut again if the step is one of recut_pairs_every_steps.
-  void recut_pairs_if_due();
   // f.template operator()<Rolling>(law) with the case's law, once per call (never per contact); Rolling only with
   // the linear law (the case reader refuses rolling resistance with the Hertz law).
   template <class F>

@@ -18,13 +18,10 @@ namespace {
 // The file: magic, format, program version, payload length and CRC-32 (zlib), then the payload. A run is
 // continued only by the version that wrote it: bit-for-bit continuation needs the same arithmetic.
 constexpr char kMagic[] = "sheetflow-checkpoint";
-// Format 4: the threads' cut of the pair list after the fluid (NeighbourList::recut_by_current_contacts: it
-// sets the order of their sums). Format 3 (without it; the cut is made again from the list) is still read.
 // Format 3: the angular momentum of a body with I1 = I2 (every grain) in the world frame (Bodies). Format 2
 // held every body's in its body frame and is still read, a grain's turned into the world frame (the same
 // motion; round-off differs).
-constexpr std::uint32_t kFormat = 4;
-constexpr std::uint32_t kFormatWithoutPairCut = 3;
+constexpr std::uint32_t kFormat = 3;
 constexpr std::uint32_t kFormatBodyFrameSpins = 2;
 
 std::uint32_t crc_of(const std::string& bytes) {
@@ -66,15 +63,10 @@ struct CheckpointAccess {
       throw std::runtime_error("the checkpoint has a fluid but the case does not");
     }
   }
-  // The pair cut (format 4 on); without it (or for another team) the next threaded step cuts the list again.
-  template <class Stream, class S>
-  static void pair_cut(Stream& io, S& sim) {
-    io.any(sim.list_.cuts_), io.any(sim.list_.cut_split_);
-  }
   // What is computed from the restored state and cached must be computed again.
   template <class S>
   static void forget_derived(S& sim) {
-    sim.list_.forget_cuts();  // until the saved cut is read
+    sim.list_.forget_cuts();
     sim.plan_body_split();
     if (sim.fluid_) sim.fluid_->derive_drag_constants();
   }
@@ -113,17 +105,6 @@ struct CheckpointAccess {
     for (std::size_t i = 0; i < bodies; ++i)
       if (!is_finite(b.position[i]) || !is_finite(b.velocity[i]) || !is_finite(b.angular_momentum[i]))
         return "holds a non-finite state of body " + std::to_string(i);
-    return std::nullopt;
-  }
-  // The saved pair cut, refused unless it runs from 0 to the list's end without going back (a threaded step
-  // would skip pairs or read past the list).
-  template <class S>
-  static std::optional<std::string> pair_cut_refusal(const S& sim) {
-    const auto& c = sim.list_.cuts_;
-    if (c.empty()) return std::nullopt;
-    bool ordered = c.front() == 0 && c.back() == sim.list_.a_.size();
-    for (std::size_t k = 1; k < c.size() && ordered; ++k) ordered = c[k - 1] <= c[k];
-    if (!ordered) return "holds a cut of the pair list that does not cover it in order (not written by this program?)";
     return std::nullopt;
   }
 };
@@ -172,7 +153,6 @@ std::string read_checkpoint(const std::string& path, Simulation& sim) {
 std::string checkpoint_bytes(const Simulation& sim, const std::string& protocol_state) {
   Writer w;
   CheckpointAccess::simulation(w, const_cast<Simulation&>(sim));  // the writer only reads
-  CheckpointAccess::pair_cut(w, const_cast<Simulation&>(sim));
   w.out.put(sim.fluid() ? sim.fluid()->free_stream().start_s() : 0.0);
   w.out.put(protocol_state);
   const std::string payload = w.out.bytes();
@@ -200,8 +180,7 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
   if (magic != kMagic) throw std::runtime_error(path + ": not a sheetflow checkpoint (damaged or another file)");
   const auto format = head.get<std::uint32_t>();
   head.get(version);
-  if ((format != kFormat && format != kFormatWithoutPairCut && format != kFormatBodyFrameSpins) ||
-      version != SHEETFLOW_VERSION)
+  if ((format != kFormat && format != kFormatBodyFrameSpins) || version != SHEETFLOW_VERSION)
     throw std::runtime_error(path + ": written by sheetflow " + version + " (checkpoint format " +
                              std::to_string(format) + "); this is sheetflow " + SHEETFLOW_VERSION + " (format " +
                              std::to_string(kFormat) + "). Continue it with the program that wrote it, or start "
@@ -221,11 +200,6 @@ std::string restore_checkpoint_bytes(const std::string& all, const std::string& 
     throw std::runtime_error(path + ": " + *why + "; remove it or run with --overwrite");
   CheckpointAccess::derive_checked(sim);
   if (format == kFormatBodyFrameSpins) CheckpointAccess::spins_to_world_frame(sim);
-  if (format == kFormat) {
-    CheckpointAccess::pair_cut(r, sim);
-    if (const auto why = CheckpointAccess::pair_cut_refusal(sim))
-      throw std::runtime_error(path + ": " + *why + "; remove it or run with --overwrite");
-  }
   // The pair list comes back as saved (same program, same skin): rebuilds then fall on the same steps.
   const double forcing_start = in.get<double>();
   // FreeStream refuses a NaN start with std::invalid_argument; a reader refuses with std::runtime_error
