@@ -1,10 +1,13 @@
 // Shows that the batched pair loop (the law over batches of touching pairs, pair_batch.hpp) gives the forces,
 // torques, springs and counts of the plain definition: each listed pair on its own, in list order, with the
 // hidden-cap test in its written form (SPEC §3). The bed has several batches' worth of contacts, pairs on hidden
-// caps and pairs with a fixed grain.
+// caps and pairs with a fixed grain. A bed of spheres takes a shorter gather (no offsets, no caps) with the same
+// bits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +15,7 @@
 #include "sheetflow/contact/contact_forces.hpp"
 #include "sheetflow/contact/laws/linear_spring_dashpot.hpp"
 #include "sheetflow/contact/neighbour_list.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 
 namespace sheetflow {
 namespace {
@@ -105,6 +109,123 @@ TEST(PairBatch, TheBatchedLoopGivesTheForcesOfOnePairAtATime) {
       }
     }
   }
+}
+
+TEST(PairBatch, ABedOfSpheresGivesTheForcesOfOnePairAtATime) {
+  World w = testing::crowded_grains(r1, 11, /*spheres_only=*/true);
+  LinearSpringDashpotParams params;
+  params.normal_stiffness = 8000.0;
+  const LinearSpringDashpot law(params);
+  NeighbourList list;
+  list.configure(w, 0.2 * r1, r1);
+  list.rebuild(w);
+  ASSERT_TRUE(list.centred_balls()) << "every ball is a sphere at its body's centre";
+  WallHistory no_walls;
+  w.walls.clear();
+  no_walls.resize(0, w.balls.size());
+  for (int call = 0; call < 3; ++call) {
+    const PairTotals expected = one_pair_at_a_time(w, list, law);
+    std::fill(w.bodies.force.begin(), w.bodies.force.end(), Vec3{});
+    std::fill(w.bodies.torque.begin(), w.bodies.torque.end(), Vec3{});
+    const ContactStats got = add_contact_forces(w, list, no_walls, law, {}, dt);
+    ASSERT_GT(got.contacts, 3 * PairBatch::kCapacity) << "several batches";
+    EXPECT_EQ(got.contacts, expected.contacts);
+    EXPECT_EQ(got.hidden_dropped, 0u);
+    const double fs = largest(expected.force), ts = largest(expected.torque);
+    ASSERT_GT(ts, 0.0) << "sliding contacts turn the spheres";
+    for (std::size_t k = 0; k < w.bodies.size(); ++k) {
+      EXPECT_LT(norm(w.bodies.force[k] - expected.force[k]), 1e-12 * fs) << "body " << k << ", call " << call;
+      EXPECT_LT(norm(w.bodies.torque[k] - expected.torque[k]), 1e-12 * ts) << "body " << k << ", call " << call;
+    }
+  }
+}
+
+TEST(PairBatch, OnlyABedOfBallsAtTheirBodiesCentresIsTakenForCentred) {
+  NeighbourList list;
+  EXPECT_FALSE(list.centred_balls()) << "before a build: the general loop";
+  World grains = testing::crowded_grains(r1, 11);
+  list.configure(grains, 0.2 * r1, r1);
+  list.rebuild(grains);
+  EXPECT_FALSE(list.centred_balls()) << "beach-sand grains have offset balls and caps";
+  World spheres = testing::crowded_grains(r1, 11, true);
+  NeighbourList sphere_list;
+  sphere_list.configure(spheres, 0.2 * r1, r1);
+  sphere_list.rebuild(spheres);
+  EXPECT_TRUE(sphere_list.centred_balls());
+  BodyInit far;
+  far.position = {6.0 * r1, 6.0 * r1, 36.0 * r1};
+  add_body(spheres, testing::beach_sand(r1), 2650.0, far);  // one grain among the spheres
+  update_derived_state(spheres);
+  sphere_list.rebuild(spheres);
+  EXPECT_FALSE(sphere_list.centred_balls());
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// The batch's results, row by row and bit for bit, from the general gather and law and from the centred ones.
+void expect_same_rows(const PairBatch& general, const PairBatch& centred, const char* form) {
+  ASSERT_EQ(general.size, centred.size);
+  ASSERT_EQ(general.rows, centred.rows);
+  for (std::size_t k = 0; k < general.size; ++k) {
+    const double* g[] = {general.fx + k,  general.fy + k,  general.fz + k,  general.tix + k, general.tiy + k,
+                         general.tiz + k, general.tjx + k, general.tjy + k, general.tjz + k, general.nx + k,
+                         general.ny + k,  general.nz + k,  general.overlap + k, general.visible + k,
+                         general.sx + k,  general.sy + k,  general.sz + k};
+    const double* c[] = {centred.fx + k,  centred.fy + k,  centred.fz + k,  centred.tix + k, centred.tiy + k,
+                         centred.tiz + k, centred.tjx + k, centred.tjy + k, centred.tjz + k, centred.nx + k,
+                         centred.ny + k,  centred.nz + k,  centred.overlap + k, centred.visible + k,
+                         centred.sx + k,  centred.sy + k,  centred.sz + k};
+    for (std::size_t q = 0; q < std::size(g); ++q)
+      EXPECT_EQ(bits(*g[q]), bits(*c[q])) << form << ": row " << k << ", quantity " << q;
+    EXPECT_EQ(general.body_i[k], centred.body_i[k]);
+    EXPECT_EQ(general.body_j[k], centred.body_j[k]);
+  }
+}
+
+TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
+  World w = testing::crowded_grains(r1, 23, true);
+  LinearSpringDashpotParams params;
+  params.normal_stiffness = 8000.0;
+  const LinearSpringDashpot law(params);
+  NeighbourList list;
+  list.configure(w, 0.2 * r1, r1);
+  list.rebuild(w);
+  // Springs of every size, some at the Coulomb limit: the law's sliding branch too.
+  std::vector<Vec3> springs(list.size());
+  for (std::size_t p = 0; p < springs.size(); ++p) {
+    const auto x = static_cast<double>(p);
+    springs[p] = Vec3{1e-6 * std::sin(1.0 + x), 2e-6 * std::cos(2.0 + x), 1e-7 * std::sin(3.0 * x)};
+  }
+  std::size_t contacts = 0;
+  for (int form = 0; form < 2; ++form) {
+    if (form == 1 && !wide_simd_supported()) break;
+    for (std::size_t p = 0; p < list.size();) {
+      PairBatch g, c;
+      const std::size_t next = detail::fill_touching(w, list.first().data(), list.second().data(), p, list.size(), g);
+      c = g;
+      if (g.size > 0) {
+        std::vector<Vec3> sg = springs, sc = springs;
+        detail::gather_touching(w, list.first().data(), list.second().data(), sg.data(), true, g);
+        detail::gather_touching_centred(w, list.first().data(), list.second().data(), sc.data(), c);
+#if SHEETFLOW_WIDE_SIMD
+        if (form == 1) {
+          detail::batch_forces_wide<LinearSpringDashpot, false>(law, dt, g, sg.data());
+          detail::batch_forces_wide<LinearSpringDashpot, true>(law, dt, c, sc.data());
+        }
+#endif
+        if (form == 0) {
+          detail::batch_forces<LinearSpringDashpot, false>(law, dt, g, sg.data());
+          detail::batch_forces<LinearSpringDashpot, true>(law, dt, c, sc.data());
+        }
+        expect_same_rows(g, c, form == 0 ? "the build's form" : "the AVX-512 form");
+        for (std::size_t q = 0; q < sg.size(); ++q)
+          for (int a = 0; a < 3; ++a) EXPECT_EQ(bits(sg[q][a]), bits(sc[q][a])) << "spring " << q;
+        contacts += g.size;
+      }
+      p = next;
+    }
+  }
+  EXPECT_GT(contacts, 3 * PairBatch::kCapacity);
 }
 
 }  // namespace

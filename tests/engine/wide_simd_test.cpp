@@ -1,7 +1,7 @@
 // Shows that the AVX-512 forms of the engine's vectorized loops (the contact law over a batch of contacts, the
 // free turns of a batch of symmetric tops; parallel/wide_simd.hpp) give the bits of the build's own forms: the
 // same run with them on and off ends in the same state, with either contact law, one or two threads, dry or
-// under a wave. Skipped where the processor has no AVX-512.
+// under a wave, grains or spheres (whose contacts take the centred gather, pair_batch.hpp). Skipped where the processor has no AVX-512.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,11 +24,13 @@ struct Setting {
   int threads;
   bool wet;
   double rolling_friction;
+  bool spheres = false;
 };
 
 std::string describe(const Setting& c) {
   return std::string(c.hertz ? "Hertz-Mindlin" : "linear") + ", " + std::to_string(c.threads) + " thread(s)" +
-         (c.wet ? ", wet" : ", dry") + (c.rolling_friction > 0.0 ? ", rolling resistance" : "");
+         (c.wet ? ", wet" : ", dry") + (c.rolling_friction > 0.0 ? ", rolling resistance" : "") +
+         (c.spheres ? ", spheres" : "");
 }
 
 struct WideRun {
@@ -36,8 +38,8 @@ struct WideRun {
   std::uint64_t most_contacts = 0;  // the largest contact count at the end of any 100 steps
 };
 
-// 150 spheres and beach-sand grains crowded on a floor (testing::crowded_grains), 6000 steps, with the AVX-512
-// forms on or off.
+// 150 spheres and beach-sand grains (or only spheres) crowded on a floor (testing::crowded_grains), 6000 steps,
+// with the AVX-512 forms on or off.
 WideRun run(const Setting& c, bool wide) {
   use_wide_simd(wide);
   ContactLaw law = LinearSpringDashpot{[&] {
@@ -51,7 +53,7 @@ WideRun run(const Setting& c, bool wide) {
   o.threads = c.threads;
   std::optional<FluidCoupling> fluid;
   if (c.wet) fluid.emplace(FluidColumn(FluidColumnSettings{}), FreeStream::sine(2.0, 0.02), CouplingSettings{});
-  WideRun r{Simulation(testing::crowded_grains(r1, 5), law, o, std::move(fluid))};
+  WideRun r{Simulation(testing::crowded_grains(r1, 5, c.spheres), law, o, std::move(fluid))};
   for (int done = 0; done < 6000; done += 100) {
     r.sim.run_steps(100);
     r.most_contacts = std::max<std::uint64_t>(r.most_contacts, r.sim.contact_stats().contacts);
@@ -71,13 +73,15 @@ class WideSimd : public ::testing::Test {
 
 TEST_F(WideSimd, TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn) {
   for (const Setting c : {Setting{false, 1, false, 0.0}, Setting{true, 1, false, 0.0}, Setting{false, 2, false, 0.0},
-                          Setting{false, 1, true, 0.0}, Setting{false, 2, false, 0.1}}) {
+                          Setting{false, 1, true, 0.0}, Setting{false, 2, false, 0.1},
+                          Setting{false, 1, false, 0.0, true}, Setting{false, 2, false, 0.1, true}}) {
     const WideRun ro = run(c, false), rw = run(c, true);
     const Simulation &own = ro.sim, &wide = rw.sim;
     const World &a = own.world(), &b = wide.world();
     const std::string what = describe(c);
-    ASSERT_GT(ro.most_contacts, 100u) << "the grains touch, " << what;
+    ASSERT_GT(ro.most_contacts, 50u) << "the grains touch, " << what;
     ASSERT_GT(own.neighbours().rebuild_count(), 1u) << "the list was rebuilt during the run, " << what;
+    ASSERT_EQ(own.neighbours().centred_balls(), c.spheres) << what;
     EXPECT_EQ(own.contact_stats().contacts, wide.contact_stats().contacts) << what;
     EXPECT_EQ(own.contact_stats().hidden_dropped, wide.contact_stats().hidden_dropped) << what;
     EXPECT_EQ(own.contact_stats().force_from_fixed, wide.contact_stats().force_from_fixed) << what;

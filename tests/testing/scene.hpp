@@ -90,7 +90,8 @@ inline World tumbling_grains(double r1) {
 
 // 150 spheres and beach-sand grains dropped at random into a small periodic box on a floor, overlapping one
 // another and the floor, moving and spinning: every kind of contact at once, and pairs between any two parts.
-inline World crowded_grains(double r1, std::uint64_t seed) {
+// spheres_only: spheres of radius r1 in place of the grains (two sizes of sphere).
+inline World crowded_grains(double r1, std::uint64_t seed, bool spheres_only = false) {
   World w = empty_world({0.0, 0.0, 0.0}, {12.0 * r1, 12.0 * r1, 40.0 * r1}, {0.0, 0.0, -9.81});
   w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
   std::mt19937_64 rng(seed);
@@ -102,7 +103,8 @@ inline World crowded_grains(double r1, std::uint64_t seed) {
     init.velocity = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};                          // m/s
     init.angular_velocity = {400.0 * u(rng) - 200, 400.0 * u(rng) - 200, 400.0 * u(rng) - 200};  // rad/s
     init.frozen = k % 25 == 0;  // a few fixed grains: pairs with one infinite mass
-    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : beach_sand(r1), 2650.0, init);
+    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : spheres_only ? CompositeShape::sphere(r1) : beach_sand(r1),
+             2650.0, init);
   }
   update_derived_state(w);
   return w;

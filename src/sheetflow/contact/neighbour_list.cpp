@@ -193,6 +193,7 @@ void NeighbourList::finish_rebuild(const World& w, std::size_t parts) {
   rolling_.swap(new_rolling_);
   position_at_build_ = w.balls.position;
   derive_wall_candidates(w);
+  note_ball_shapes(w);
   ++rebuilds_;
   cuts_.clear();
 }
@@ -212,6 +213,13 @@ void NeighbourList::rebuild_part(const World& w, const ThreadPart& me, const Bod
 #pragma omp barrier
 #pragma omp single
   finish_rebuild(w, me.count);
+}
+
+void NeighbourList::note_ball_shapes(const World& w) {
+  const auto& balls = w.balls;
+  centred_balls_ = true;
+  for (std::size_t i = 0; i < balls.size() && centred_balls_; ++i)
+    centred_balls_ = balls.offset[i] == Vec3{} && balls.cap_side[i] == 0 && w.bodies.ball_count[balls.body[i]] == 1;
 }
 
 void NeighbourList::derive_wall_candidates(const World& w) {

@@ -54,6 +54,10 @@ class NeighbourList {
   // wall_candidates from the build positions (after a rebuild, and after a checkpoint restores them).
   void derive_wall_candidates(const World& world);
   std::size_t walls_listed() const { return wall_balls_.size(); }
+  // Was every ball, at the last build, its body's only ball, at the body's centre of mass and without a cap (a
+  // bed of spheres)? The contact loop then gathers neither offsets nor caps (pair_batch.hpp). False before a
+  // build: the general loop, right for any ball.
+  bool centred_balls() const { return centred_balls_; }
   // Where to cut the pairs into `parts` contiguous ranges of about equal work for the threaded contact loop:
   // parts + 1 indices from 0 to size(). A pair whose balls overlapped at the last build weighs
   // kContactPairWeight, one that did not weighs 1 (it is rejected by one distance test); with `split`, each
@@ -105,6 +109,8 @@ class NeighbourList {
   std::vector<Vec3> rolling_;
   std::vector<Vec3> position_at_build_;
   std::vector<std::vector<std::uint32_t>> wall_balls_;  // [wall]
+  bool centred_balls_ = false;
+  void note_ball_shapes(const World& world);  // sets centred_balls_ from the world's balls
   // Scratch, kept to avoid allocation on rebuild.
   std::vector<std::uint32_t> new_a_, new_b_;
   std::vector<std::vector<std::uint32_t>> part_a_, part_b_, part_candidates_;  // [thread]

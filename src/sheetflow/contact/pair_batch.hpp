@@ -66,6 +66,28 @@ inline std::size_t fill_touching(const World& w, const std::uint32_t* first, con
   return p;
 }
 
+// Pass 2, the rows every contact needs: the pair's balls and bodies, separation, radii, spring, the bodies'
+// velocities and inverse masses; into row k, for pair p of balls i and j.
+[[gnu::always_inline]] inline void gather_motion(const World& w, std::uint32_t p, std::uint32_t i, std::uint32_t j,
+                                                 const Vec3* springs, const PeriodicImage& image, std::size_t k,
+                                                 PairBatch& b) {
+  const auto& bodies = w.bodies;
+  const auto& balls = w.balls;
+  const std::uint32_t bi = balls.body[i], bj = balls.body[j];
+  b.ball_i[k] = i;
+  b.body_i[k] = bi;
+  b.body_j[k] = bj;
+  const Vec3 d = image(balls.position[j] - balls.position[i]);
+  b.dx[k] = d.x, b.dy[k] = d.y, b.dz[k] = d.z, b.ri[k] = balls.radius[i], b.rj[k] = balls.radius[j];
+  const Vec3 s = springs[p];
+  b.sx[k] = s.x, b.sy[k] = s.y, b.sz[k] = s.z;
+  const Vec3 vi = bodies.velocity[bi], vj = bodies.velocity[bj];
+  b.vix[k] = vi.x, b.viy[k] = vi.y, b.viz[k] = vi.z, b.vjx[k] = vj.x, b.vjy[k] = vj.y, b.vjz[k] = vj.z;
+  const Vec3 wi = bodies.angular_velocity[bi], wj = bodies.angular_velocity[bj];
+  b.wix[k] = wi.x, b.wiy[k] = wi.y, b.wiz[k] = wi.z, b.wjx[k] = wj.x, b.wjy[k] = wj.y, b.wjz[k] = wj.z;
+  b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
+}
+
 // Pass 2: each touching pair's balls, bodies and spring, in rows. cap_filter = false: no cap test (rows of
 // zeros).
 inline void gather_touching(const World& w, const std::uint32_t* first, const std::uint32_t* second,
@@ -76,21 +98,10 @@ inline void gather_touching(const World& w, const std::uint32_t* first, const st
   b.rows = (b.size + PairBatch::kLanes - 1) / PairBatch::kLanes * PairBatch::kLanes;
   for (std::size_t k = 0; k < b.rows; ++k) {
     const std::uint32_t p = b.pair[std::min(k, b.size - 1)], i = first[p], j = second[p];
+    gather_motion(w, p, i, j, springs, image, k, b);
     const std::uint32_t bi = balls.body[i], bj = balls.body[j];
-    b.ball_i[k] = i;
-    b.body_i[k] = bi;
-    b.body_j[k] = bj;
-    const Vec3 d = image(balls.position[j] - balls.position[i]);
-    b.dx[k] = d.x, b.dy[k] = d.y, b.dz[k] = d.z, b.ri[k] = balls.radius[i], b.rj[k] = balls.radius[j];
-    const Vec3 s = springs[p];
-    b.sx[k] = s.x, b.sy[k] = s.y, b.sz[k] = s.z;
     const Vec3 oi = balls.position[i] - bodies.position[bi], oj = balls.position[j] - bodies.position[bj];
     b.oix[k] = oi.x, b.oiy[k] = oi.y, b.oiz[k] = oi.z, b.ojx[k] = oj.x, b.ojy[k] = oj.y, b.ojz[k] = oj.z;
-    const Vec3 vi = bodies.velocity[bi], vj = bodies.velocity[bj];
-    b.vix[k] = vi.x, b.viy[k] = vi.y, b.viz[k] = vi.z, b.vjx[k] = vj.x, b.vjy[k] = vj.y, b.vjz[k] = vj.z;
-    const Vec3 wi = bodies.angular_velocity[bi], wj = bodies.angular_velocity[bj];
-    b.wix[k] = wi.x, b.wiy[k] = wi.y, b.wiz[k] = wi.z, b.wjx[k] = wj.x, b.wjy[k] = wj.y, b.wjz[k] = wj.z;
-    b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
     // cap_side * (axis . arm - cap_plane) >= 0 is (cap_side axis) . arm - cap_side cap_plane >= 0 exactly
     // (cap_side is -1, 0 or 1).
     // A ball without a cap (a sphere's) leaves its body's axis and cap plane unread: one branch, the same way
@@ -102,9 +113,23 @@ inline void gather_touching(const World& w, const std::uint32_t* first, const st
   }
 }
 
+// Pass 2 where every ball is its body's only ball, at the body's centre of mass and without a cap (a bed of
+// spheres: NeighbourList::centred_balls): the offsets from the CMs are zero and no contact point is hidden, so
+// those rows are neither gathered nor read (batch_forces<Law, true>). A third fewer loads and stores per contact.
+inline void gather_touching_centred(const World& w, const std::uint32_t* first, const std::uint32_t* second,
+                                    const Vec3* springs, PairBatch& b) {
+  const PeriodicImage image = w.box.image();
+  b.rows = (b.size + PairBatch::kLanes - 1) / PairBatch::kLanes * PairBatch::kLanes;
+  for (std::size_t k = 0; k < b.rows; ++k) {
+    const std::uint32_t p = b.pair[std::min(k, b.size - 1)];
+    gather_motion(w, p, first[p], second[p], springs, image, k, b);
+  }
+}
+
 // Pass 3: the contact law over the batch; springs back into the list. One loop of arithmetic and selects.
-// (The springs of listed pairs apart are cleared by the caller.) Inlined into the two compiled forms below.
-template <class Law>
+// (The springs of listed pairs apart are cleared by the caller.) Inlined into the compiled forms below.
+// Centred: the rows of gather_touching_centred (offsets zero, every contact point visible).
+template <class Law, bool Centred>
 [[gnu::always_inline]] inline void batch_forces_rows(const Law& law, double dt, PairBatch& b, Vec3* springs) {
   for (std::size_t k = 0; k < b.rows; ++k) {
     const Vec3 d{b.dx[k], b.dy[k], b.dz[k]};
@@ -113,11 +138,14 @@ template <class Law>
     const double overlap = (ri + rj) - dist;
     const Vec3 n = d * (1.0 / dist);
     // Contact point at the middle of the overlap; arms from each body's CM.
-    const Vec3 arm_i = Vec3{b.oix[k], b.oiy[k], b.oiz[k]} + (ri - 0.5 * overlap) * n;
-    const Vec3 arm_j = Vec3{b.ojx[k], b.ojy[k], b.ojz[k]} - (rj - 0.5 * overlap) * n;
+    const Vec3 oi = Centred ? Vec3{} : Vec3{b.oix[k], b.oiy[k], b.oiz[k]};
+    const Vec3 oj = Centred ? Vec3{} : Vec3{b.ojx[k], b.ojy[k], b.ojz[k]};
+    const Vec3 arm_i = oi + (ri - 0.5 * overlap) * n;
+    const Vec3 arm_j = oj - (rj - 0.5 * overlap) * n;
     // Both tests, not a short-circuit: no branch in the vectorized loop.
-    const bool visible = static_cast<int>(dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
-                         static_cast<int>(dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0);
+    const bool visible =
+        Centred || (static_cast<int>(dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
+                    static_cast<int>(dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0));
     const Vec3 wi{b.wix[k], b.wiy[k], b.wiz[k]}, wj{b.wjx[k], b.wjy[k], b.wjz[k]};
     const Vec3 vc = (Vec3{b.vix[k], b.viy[k], b.viz[k]} + cross(wi, arm_i)) -
                     (Vec3{b.vjx[k], b.vjy[k], b.vjz[k]} + cross(wj, arm_j));
@@ -137,17 +165,17 @@ template <class Law>
 
 // The law as the build's target vectorizes it (4 contacts per instruction with AVX2, x86-64-v3). Flattened
 // like the AVX-512 form, so that both see the same statements (and fuse the same multiply-adds) at any -O.
-template <class Law>
+template <class Law, bool Centred = false>
 [[gnu::flatten]] void batch_forces(const Law& law, double dt, PairBatch& b, Vec3* springs) {
-  batch_forces_rows(law, dt, b, springs);
+  batch_forces_rows<Law, Centred>(law, dt, b, springs);
 }
 
 #if SHEETFLOW_WIDE_SIMD
 // The same loop 8 contacts per instruction (AVX-512), where wide_simd_available(); the same bits
 // (WideSimd.TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn).
-template <class Law>
+template <class Law, bool Centred = false>
 SHEETFLOW_AVX512_FORM void batch_forces_wide(const Law& law, double dt, PairBatch& b, Vec3* springs) {
-  batch_forces_rows(law, dt, b, springs);
+  batch_forces_rows<Law, Centred>(law, dt, b, springs);
 }
 #endif
 

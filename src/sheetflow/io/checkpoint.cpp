@@ -82,6 +82,7 @@ struct CheckpointAccess {
   template <class S>
   static void derive_checked(S& sim) {
     sim.list_.derive_wall_candidates(sim.world_);
+    sim.list_.note_ball_shapes(sim.world_);
   }
   // Why the restored state cannot be run, if it cannot: the CRC catches damage, these a checkpoint of
   // another case with the same counts, or a file made to pass the CRC, which the step would otherwise follow
