@@ -94,6 +94,38 @@ TEST(Checkpoint, AnIntactCheckpointRestoresDryAndUnderAWave) {
   }
 }
 
+// Two spheres over a floor, dry.
+Simulation two_spheres() {
+  World w = testing::empty_world({0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, {0.0, 0.0, -9.81});
+  w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
+  for (const double x : {0.004, 0.0049}) {
+    BodyInit init;
+    init.position = {x, 0.005, 0.00049};  // m: overlapping each other and the floor
+    add_body(w, CompositeShape::sphere(0.5e-3), 2650.0, init);
+  }
+  LinearSpringDashpotParams p;
+  p.normal_stiffness = 8000.0;
+  return Simulation(std::move(w), ContactLaw{LinearSpringDashpot{p}}, EngineOptions{1.0e-6, 1.0e-4, {}}, {});
+}
+
+TEST(Checkpoint, ARestoredBedOfSpheresKeepsTheCentredGatherAndStepsOnAlike) {
+  Simulation run = two_spheres();
+  run.run_steps(10);
+  ASSERT_TRUE(run.neighbours().centred_balls());
+  Simulation restored = two_spheres();
+  restore_checkpoint_bytes(checkpoint_bytes(run, "protocol"), "checkpoint.bin", restored);
+  EXPECT_TRUE(restored.neighbours().centred_balls()) << "noted from the restored list's balls";
+  const auto rebuilds = restored.neighbours().rebuild_count();
+  run.run_steps(5);
+  restored.run_steps(5);
+  EXPECT_EQ(restored.neighbours().rebuild_count(), rebuilds) << "the five steps used the restored list";
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(run.world().bodies.position[i], restored.world().bodies.position[i]) << "body " << i;
+    EXPECT_EQ(run.world().bodies.angular_momentum[i], restored.world().bodies.angular_momentum[i]) << "body " << i;
+  }
+  EXPECT_GT(run.contact_stats().contacts, 1u) << "the spheres touch each other and the floor";
+}
+
 TEST(Checkpoint, ACheckpointWhoseBallBelongsToNoBodyIsRefused) {
   const Simulation sim = two_composites();
   ASSERT_EQ(sim.world().balls.body, (std::vector<std::uint32_t>{0, 0, 1, 1}));
