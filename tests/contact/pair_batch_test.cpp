@@ -74,29 +74,46 @@ double largest(const std::vector<Vec3>& v) {
   return m;
 }
 
-TEST(PairBatch, TheBatchedLoopGivesTheForcesOfOnePairAtATime) {
-  World w = testing::crowded_grains(r1, 11);
-  LinearSpringDashpotParams params;
-  params.normal_stiffness = 8000.0;
-  const LinearSpringDashpot law(params);
+const LinearSpringDashpot& test_law() {
+  static const LinearSpringDashpot law([] {
+    LinearSpringDashpotParams params;
+    params.normal_stiffness = 8000.0;
+    return params;
+  }());
+  return law;
+}
+
+// The Verlet list of w's balls, built.
+NeighbourList built_list(const World& w) {
   NeighbourList list;
   list.configure(w, 0.2 * r1, r1);
   list.rebuild(w);
+  return list;
+}
+
+// Three evaluations of the batched loop over w's pairs (springs build up, some pairs slide), each compared with
+// the definition. centred: a bed of spheres, which the list takes for centred (the shorter gather).
+void expect_the_forces_of_one_pair_at_a_time(World w, bool centred) {
+  const LinearSpringDashpot& law = test_law();
+  NeighbourList list = built_list(w);
+  ASSERT_EQ(list.centred_balls(), centred) << "only balls at their bodies' centres, without caps, are centred";
   WallHistory no_walls;
   w.walls.clear();  // pairs only
   no_walls.resize(0, w.balls.size());
-  // Three evaluations: springs build up, some pairs slide, and each is compared with the definition.
   for (int call = 0; call < 3; ++call) {
     const PairTotals expected = one_pair_at_a_time(w, list, law);
     std::fill(w.bodies.force.begin(), w.bodies.force.end(), Vec3{});
     std::fill(w.bodies.torque.begin(), w.bodies.torque.end(), Vec3{});
     const ContactStats got = add_contact_forces(w, list, no_walls, law, {}, dt);
     ASSERT_GT(got.contacts, 3 * PairBatch::kCapacity) << "several batches";
-    ASSERT_GT(got.hidden_dropped, 0u) << "some pairs on hidden caps";
+    if (!centred) {
+      ASSERT_GT(got.hidden_dropped, 0u) << "some pairs on hidden caps";
+    }
     EXPECT_EQ(got.contacts, expected.contacts);
     EXPECT_EQ(got.hidden_dropped, expected.hidden);
     const double fs = largest(expected.force), ts = largest(expected.torque), ss = largest(expected.springs);
     ASSERT_GT(fs, 0.0);
+    ASSERT_GT(ts, 0.0) << "sliding contacts turn the bodies";
     ASSERT_GT(ss, 0.0);
     for (std::size_t k = 0; k < w.bodies.size(); ++k) {
       EXPECT_LT(norm(w.bodies.force[k] - expected.force[k]), 1e-12 * fs) << "body " << k << ", call " << call;
@@ -111,33 +128,12 @@ TEST(PairBatch, TheBatchedLoopGivesTheForcesOfOnePairAtATime) {
   }
 }
 
+TEST(PairBatch, TheBatchedLoopGivesTheForcesOfOnePairAtATime) {
+  expect_the_forces_of_one_pair_at_a_time(testing::crowded_grains(r1, 11), /*centred=*/false);
+}
+
 TEST(PairBatch, ABedOfSpheresGivesTheForcesOfOnePairAtATime) {
-  World w = testing::crowded_grains(r1, 11, /*spheres_only=*/true);
-  LinearSpringDashpotParams params;
-  params.normal_stiffness = 8000.0;
-  const LinearSpringDashpot law(params);
-  NeighbourList list;
-  list.configure(w, 0.2 * r1, r1);
-  list.rebuild(w);
-  ASSERT_TRUE(list.centred_balls()) << "every ball is a sphere at its body's centre";
-  WallHistory no_walls;
-  w.walls.clear();
-  no_walls.resize(0, w.balls.size());
-  for (int call = 0; call < 3; ++call) {
-    const PairTotals expected = one_pair_at_a_time(w, list, law);
-    std::fill(w.bodies.force.begin(), w.bodies.force.end(), Vec3{});
-    std::fill(w.bodies.torque.begin(), w.bodies.torque.end(), Vec3{});
-    const ContactStats got = add_contact_forces(w, list, no_walls, law, {}, dt);
-    ASSERT_GT(got.contacts, 3 * PairBatch::kCapacity) << "several batches";
-    EXPECT_EQ(got.contacts, expected.contacts);
-    EXPECT_EQ(got.hidden_dropped, 0u);
-    const double fs = largest(expected.force), ts = largest(expected.torque);
-    ASSERT_GT(ts, 0.0) << "sliding contacts turn the spheres";
-    for (std::size_t k = 0; k < w.bodies.size(); ++k) {
-      EXPECT_LT(norm(w.bodies.force[k] - expected.force[k]), 1e-12 * fs) << "body " << k << ", call " << call;
-      EXPECT_LT(norm(w.bodies.torque[k] - expected.torque[k]), 1e-12 * ts) << "body " << k << ", call " << call;
-    }
-  }
+  expect_the_forces_of_one_pair_at_a_time(testing::crowded_grains(r1, 11, /*spheres_only=*/true), /*centred=*/true);
 }
 
 TEST(PairBatch, OnlyABedOfBallsAtTheirBodiesCentresIsTakenForCentred) {
@@ -183,13 +179,9 @@ void expect_same_rows(const PairBatch& general, const PairBatch& centred, const 
 }
 
 TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
-  World w = testing::crowded_grains(r1, 23, true);
-  LinearSpringDashpotParams params;
-  params.normal_stiffness = 8000.0;
-  const LinearSpringDashpot law(params);
-  NeighbourList list;
-  list.configure(w, 0.2 * r1, r1);
-  list.rebuild(w);
+  const World w = testing::crowded_grains(r1, 23, true);
+  const LinearSpringDashpot& law = test_law();
+  const NeighbourList list = built_list(w);
   // Springs of every size, some at the Coulomb limit: the law's sliding branch too.
   std::vector<Vec3> springs(list.size());
   for (std::size_t p = 0; p < springs.size(); ++p) {
