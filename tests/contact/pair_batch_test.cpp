@@ -179,7 +179,9 @@ void expect_same_rows(const PairBatch& general, const PairBatch& centred, const 
 }
 
 TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
-  const World w = testing::crowded_grains(r1, 23, true);
+  World w = testing::crowded_grains(r1, 23, true);
+  w.bodies.position[1] = w.bodies.position[0];  // two centres at one point: no normal, the contact is dropped
+  update_derived_state(w);
   const LinearSpringDashpot& law = test_law();
   const NeighbourList list = built_list(w);
   // Springs of every size, some at the Coulomb limit: the law's sliding branch too.
@@ -188,7 +190,7 @@ TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
     const auto x = static_cast<double>(p);
     springs[p] = Vec3{1e-6 * std::sin(1.0 + x), 2e-6 * std::cos(2.0 + x), 1e-7 * std::sin(3.0 * x)};
   }
-  std::size_t contacts = 0;
+  std::size_t contacts = 0, dropped = 0;
   for (int form = 0; form < 2; ++form) {
     if (form == 1 && !wide_simd_supported()) break;
     for (std::size_t p = 0; p < list.size();) {
@@ -210,6 +212,7 @@ TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
           detail::batch_forces<LinearSpringDashpot, true>(law, dt, c, sc.data());
         }
         expect_same_rows(g, c, form == 0 ? "the build's form" : "the AVX-512 form");
+        for (std::size_t k = 0; k < g.size; ++k) dropped += g.visible[k] == 0.0;
         for (std::size_t q = 0; q < sg.size(); ++q)
           for (int a = 0; a < 3; ++a) EXPECT_EQ(bits(sg[q][a]), bits(sc[q][a])) << "spring " << q;
         contacts += g.size;
@@ -218,6 +221,7 @@ TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
     }
   }
   EXPECT_GT(contacts, 3 * PairBatch::kCapacity);
+  EXPECT_EQ(dropped, wide_simd_supported() ? 2u : 1u) << "the pair of coincident centres, in each form";
 }
 
 }  // namespace

@@ -142,10 +142,12 @@ template <class Law, bool Centred>
     const Vec3 oj = Centred ? Vec3{} : Vec3{b.ojx[k], b.ojy[k], b.ojz[k]};
     const Vec3 arm_i = oi + (ri - 0.5 * overlap) * n;
     const Vec3 arm_j = oj - (rj - 0.5 * overlap) * n;
-    // Both tests, not a short-circuit: no branch in the vectorized loop.
+    // Both tests, not a short-circuit: no branch in the vectorized loop. Centred: no cap, so the tests pass but
+    // where the normal is undefined (centres at one point, or NaN), which they, comparing NaN, would fail.
     const bool visible =
-        Centred || (static_cast<int>(dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
-                    static_cast<int>(dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0));
+        Centred ? dist > 0.0
+                : static_cast<bool>(static_cast<int>(dot(Vec3{b.aix[k], b.aiy[k], b.aiz[k]}, arm_i) - b.pi[k] >= 0.0) &
+                                    static_cast<int>(dot(Vec3{b.ajx[k], b.ajy[k], b.ajz[k]}, arm_j) - b.pj[k] >= 0.0));
     const Vec3 wi{b.wix[k], b.wiy[k], b.wiz[k]}, wj{b.wjx[k], b.wjy[k], b.wjz[k]};
     const Vec3 vc = (Vec3{b.vix[k], b.viy[k], b.viz[k]} + cross(wi, arm_i)) -
                     (Vec3{b.vjx[k], b.vjy[k], b.vjz[k]} + cross(wj, arm_j));
