@@ -1,7 +1,8 @@
 // Shows that the AVX-512 forms of the engine's vectorized loops (the contact law over a batch of contacts, the
 // free turns of a batch of symmetric tops; parallel/wide_simd.hpp) give the bits of the build's own forms: the
 // same run with them on and off ends in the same state, with either contact law, one or two threads, dry or
-// under a wave, grains or spheres (whose contacts take the centred gather, pair_batch.hpp). Skipped where the processor has no AVX-512.
+// under a wave, grains or spheres (whose contacts take the centred gather, pair_batch.hpp). Skipped where the
+// processor has no AVX-512.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -103,8 +103,8 @@ inline World crowded_grains(double r1, std::uint64_t seed, bool spheres_only = f
     init.velocity = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};                          // m/s
     init.angular_velocity = {400.0 * u(rng) - 200, 400.0 * u(rng) - 200, 400.0 * u(rng) - 200};  // rad/s
     init.frozen = k % 25 == 0;  // a few fixed grains: pairs with one infinite mass
-    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : spheres_only ? CompositeShape::sphere(r1) : beach_sand(r1),
-             2650.0, init);
+    const CompositeShape grain = spheres_only ? CompositeShape::sphere(r1) : beach_sand(r1);
+    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : grain, 2650.0, init);
   }
   update_derived_state(w);
   return w;
