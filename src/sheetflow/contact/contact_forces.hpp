@@ -96,7 +96,7 @@ void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const Conta
   Vec3* springs = list.springs().data();
   Vec3* rolling = Rolling ? list.rolling_moments().data() : nullptr;
   PairBatch b;
-  [[maybe_unused]] const bool wide = wide_simd_available();
+  const bool wide = wide_simd_available();
   const bool centred = list.centred_balls();  // a bed of spheres: the shorter gather (pair_batch.hpp)
   std::size_t settled = pair_begin;  // history of the pairs before this one is settled
   const auto clear_apart = [&](std::size_t upto) {  // pairs apart keep no history
@@ -109,20 +109,10 @@ void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const Conta
     const std::size_t next = fill_touching(w, list.first().data(), list.second().data(), p, pair_end, b);
     if (centred) {
       gather_touching_centred(w, list.first().data(), list.second().data(), springs, b);
-#if SHEETFLOW_WIDE_SIMD
-      if (wide)
-        batch_forces_wide<Law, true>(law, dt, b, springs);
-      else
-#endif
-        batch_forces<Law, true>(law, dt, b, springs);
+      batch_forces_in_form<Law, true>(wide, law, dt, b, springs);
     } else {
       gather_touching(w, list.first().data(), list.second().data(), springs, opt.hidden_cap_filter, b);
-#if SHEETFLOW_WIDE_SIMD
-      if (wide)
-        batch_forces_wide(law, dt, b, springs);
-      else
-#endif
-        batch_forces(law, dt, b, springs);
+      batch_forces_in_form<Law, false>(wide, law, dt, b, springs);
     }
     for (std::size_t k = 0; k < b.size; ++k) {
       clear_apart(b.pair[k]);

@@ -181,5 +181,17 @@ SHEETFLOW_AVX512_FORM void batch_forces_wide(const Law& law, double dt, PairBatc
 }
 #endif
 
+// The law over the batch in the form chosen for the processor (wide: wide_simd_available(), read once by the
+// caller).
+template <class Law, bool Centred>
+inline void batch_forces_in_form(bool wide, const Law& law, double dt, PairBatch& b, Vec3* springs) {
+#if SHEETFLOW_WIDE_SIMD
+  if (wide) return batch_forces_wide<Law, Centred>(law, dt, b, springs);
+#else
+  (void)wide;
+#endif
+  batch_forces<Law, Centred>(law, dt, b, springs);
+}
+
 }  // namespace detail
 }  // namespace sheetflow
