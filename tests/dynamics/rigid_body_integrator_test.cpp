@@ -429,5 +429,66 @@ TEST(RigidBodyIntegrator, AFreeSphereTurnsAboutItsAngularVelocityByOmegaTimesT) 
   EXPECT_LT(norm(s.world().bodies.angular_velocity[0] - omega), 1e-12 * norm(omega));
 }
 
+TEST(RigidBodyIntegrator, ABedOfSpheresAndGrainsDriftsEachAsItsClosedFormSays) {
+  // 45 spheres (more than one batch of the drift's rows, not a multiple of the vector width), four of them
+  // turning beyond the series' range, among composites (which break the spheres' batches and go their own way)
+  // and a frozen body: one drift turns each sphere about its L by |L| dt / I, keeps L, sets omega = L / I and
+  // puts its ball at its new centre; the composites' balls follow their axis; the frozen body does not move.
+  World w = empty_world({-50.0, -50.0, -50.0}, {50.0, 50.0, 50.0}, {});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dt = 1.0e-3;  // s
+  std::vector<bool> composite;
+  for (int k = 0; k < 52; ++k) {
+    BodyInit init;
+    init.position = {2.5 * k - 60.0, 0.5 * u(rng), 0.5 * u(rng)};  // the first ones wrap across x = -50
+    init.velocity = {u(rng), u(rng), u(rng)};
+    init.orientation = testing::random_orientation(rng);
+    // |omega| dt / 2 = 2e-4 … 1.7e-3 rad; four spheres at 0.06–0.14 rad, beyond the series (0.05).
+    const double spin = k % 13 == 6 ? 120.0 + 50.0 * (k / 13) : 0.4 + 3.0 * std::abs(u(rng));  // rad/s
+    const Vec3 axis{u(rng), u(rng), u(rng)};
+    init.angular_velocity = (spin / norm(axis)) * axis;
+    init.frozen = k == 30;
+    composite.push_back(k % 9 == 4);
+    add_body(w, composite.back() ? beach_sand(0.5) : CompositeShape::sphere(0.5), 1.0, init);
+  }
+  const World before = w;
+  drift_range(w, dt, 0, w.bodies.size());
+  const auto& b = w.bodies;
+  int spheres = 0, fast = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const auto& b0 = before.bodies;
+    if (b0.frozen(i)) {
+      EXPECT_EQ(b.position[i], b0.position[i]);
+      EXPECT_EQ(b.orientation[i], b0.orientation[i]);
+      continue;
+    }
+    EXPECT_EQ(b.position[i], w.box.wrap(b0.position[i] + b0.velocity[i] * dt)) << "body " << i;
+    EXPECT_EQ(b.angular_momentum[i], b0.angular_momentum[i]) << "body " << i;  // world frame: the free turn keeps it
+    EXPECT_EQ(b.axis[i], body_z_axis(b.orientation[i])) << "body " << i;
+    EXPECT_NEAR(norm(b.orientation[i]), 1.0, 1e-15) << "body " << i;
+    const std::uint32_t first = b.first_ball[i];
+    if (composite[i]) {
+      for (std::uint32_t k = first; k < first + b.ball_count[i]; ++k)
+        EXPECT_LT(norm(w.balls.position[k] - (b.position[i] + rotate(b.orientation[i], w.balls.offset[k]))), 1e-15)
+            << "ball " << k;
+      continue;
+    }
+    ++spheres;
+    const Vec3 l = b0.angular_momentum[i];
+    const double ia = b0.inv_inertia[i].x;
+    fast += 0.5 * norm(l) * ia * dt > 0.05;
+    EXPECT_EQ(b.angular_velocity[i], ia * l) << "sphere " << i;
+    EXPECT_EQ(w.balls.position[first], b.position[i]) << "sphere " << i;
+    const Quat expected = axis_angle(l / norm(l), norm(l) * ia * dt) * b0.orientation[i];
+    EXPECT_NEAR(b.orientation[i].w, expected.w, 1e-15) << "sphere " << i;
+    EXPECT_NEAR(b.orientation[i].x, expected.x, 1e-15) << "sphere " << i;
+    EXPECT_NEAR(b.orientation[i].y, expected.y, 1e-15) << "sphere " << i;
+    EXPECT_NEAR(b.orientation[i].z, expected.z, 1e-15) << "sphere " << i;
+  }
+  EXPECT_EQ(spheres, 45);
+  EXPECT_EQ(fast, 4) << "spheres turning beyond the series";
+}
+
 }  // namespace
 }  // namespace sheetflow

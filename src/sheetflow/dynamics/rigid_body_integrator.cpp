@@ -172,9 +172,10 @@ void split_free_rotation_step(Quat& q, Vec3& L, const Vec3& inv_inertia, double 
 
 namespace {
 
-// A batch of symmetric tops (spheres included), L in the world frame, as rows of plain arrays, so that their
+// A batch of symmetric tops, or of spheres, L in the world frame, as rows of plain arrays, so that their
 // closed-form turns run several bodies per instruction (SIMD): the same arithmetic as
-// symmetric_top_free_rotation with both series always evaluated, no branch and no libm call.
+// symmetric_top_free_rotation with its series always evaluated, no branch and no libm call (a sphere's turn
+// about e3, by Omega = 0, is the identity and left out).
 // Rows are filled up to a multiple of kLanes (the last body repeated), so that every body goes through the
 // vector body of the loop and none through a scalar remainder, which could round differently: a body's turn
 // then does not depend on where a batch or a thread's part starts. A body whose angles leave the series'
@@ -202,19 +203,32 @@ std::size_t pad_rows(TopRows& r) {
   return rows;
 }
 
-// Inlined into the two compiled forms below (parallel/wide_simd.hpp).
+// Inlined into the two compiled forms below (parallel/wide_simd.hpp). Isotropic: a batch of spheres (I1 = I2 =
+// I3), which is turned about L alone (Omega = 0, the turn about e3 is the identity) and whose omega = L / I the
+// drift stores itself; only q and the axis come out.
+template <bool Isotropic>
 [[gnu::always_inline]] inline void turn_tops_rows(TopRows& r, double dt) {
   constexpr double i6 = 1.0 / 6.0, i20 = 1.0 / 20.0, i42 = 1.0 / 42.0;
   constexpr double i12 = 1.0 / 12.0, i30 = 1.0 / 30.0, i56 = 1.0 / 56.0;
   const std::size_t rows = pad_rows(r);
   for (std::size_t k = 0; k < rows; ++k) {
-    const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k], ia = r.ia[k], ic = r.ic[k];
+    const double lx = r.lx[k], ly = r.ly[k], lz = r.lz[k], ia = r.ia[k];
     const Quat q0{r.qw[k], r.qx[k], r.qy[k], r.qz[k]};
     // Turn about L by |L| dt / I1: half-angle x, x^2 = a^2 |L|^2 (isotropic_turn).
     const double a = 0.5 * ia * dt;
     const double x2 = a * a * (lx * lx + ly * ly + lz * lz);
     const double f = a * (1.0 - x2 * i6 * (1.0 - x2 * i20 * (1.0 - x2 * i42)));
     const double c = 1.0 - 0.5 * x2 * (1.0 - x2 * i12 * (1.0 - x2 * i30 * (1.0 - x2 * i56)));
+    if constexpr (Isotropic) {
+      r.small[k] = x2 < 0.0025 ? 1.0 : 0.0;
+      Quat q = Quat{c, lx * f, ly * f, lz * f} * q0;
+      renormalise(q);
+      const Vec3 axis = body_z_axis(q);
+      r.qw[k] = q.w, r.qx[k] = q.x, r.qy[k] = q.y, r.qz[k] = q.z;
+      r.ax[k] = axis.x, r.ay[k] = axis.y, r.az[k] = axis.z;
+      continue;
+    }
+    const double ic = r.ic[k];
     // Turn about e3 by Omega dt, half-angle h (small_angle_cos_sin); L3 is conserved.
     const double l3 = dot(Vec3{lx, ly, lz}, body_z_axis(q0));
     const double h = l3 * (0.5 * (ic - ia) * dt);
@@ -233,20 +247,35 @@ std::size_t pad_rows(TopRows& r) {
 }
 
 // Flattened like the AVX-512 form, so that both see the same statements at any -O.
-[[gnu::flatten]] void turn_tops(TopRows& r, double dt) { turn_tops_rows(r, dt); }
+template <bool Isotropic>
+[[gnu::flatten]] void turn_tops(TopRows& r, double dt) {
+  turn_tops_rows<Isotropic>(r, dt);
+}
 
 #if SHEETFLOW_WIDE_SIMD
 // 8 bodies per instruction, where wide_simd_available(); the same bits
 // (WideSimd.TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn).
-SHEETFLOW_AVX512_FORM void turn_tops_wide(TopRows& r, double dt) { turn_tops_rows(r, dt); }
+template <bool Isotropic>
+SHEETFLOW_AVX512_FORM void turn_tops_wide(TopRows& r, double dt) {
+  turn_tops_rows<Isotropic>(r, dt);
+}
 #endif
+
+template <bool Isotropic>
+void turn_tops_in_form(bool wide, TopRows& r, double dt) {
+#if SHEETFLOW_WIDE_SIMD
+  if (wide) return turn_tops_wide<Isotropic>(r, dt);
+#else
+  (void)wide;
+#endif
+  turn_tops<Isotropic>(r, dt);
+}
 
 }  // namespace
 
-// Positions are drifted at once; symmetric tops are turned a batch at a
-// time (turn_tops), other bodies two at a time by the splitting. Each body's derived state is computed from
-// its new state in registers: reading back what was just stored, in other widths, stalls the store-to-load
-// forwarding.
+// Positions are drifted at once; symmetric tops are turned a batch at a time (turn_tops), spheres in batches of
+// their own, other bodies two at a time by the splitting. Each body's derived state is computed from its new
+// state in registers: reading back what was just stored, in other widths, stalls the store-to-load forwarding.
 void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
@@ -259,22 +288,22 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     b.angular_momentum[k] = l;
     set_derived_state(w, k, b.position[k], q, l);
   };
-  TopRows tops;
-  [[maybe_unused]] const bool wide = wide_simd_available();
+  TopRows tops, spheres;
+  const bool wide = wide_simd_available();
+  // A body whose angles leave the series' range (`small` = 0) is turned again by the scalar path with libm, from
+  // the state before the turn.
+  const auto turn_again = [&](std::uint32_t i) {
+    Quat q = b.orientation[i];
+    symmetric_top_free_rotation(q, b.angular_momentum[i], b.inv_inertia[i], dt);
+    finish(i, q, b.angular_momentum[i]);
+  };
   const auto flush_tops = [&] {
     if (tops.size == 0) return;
-#if SHEETFLOW_WIDE_SIMD
-    if (wide)
-      turn_tops_wide(tops, dt);
-    else
-#endif
-      turn_tops(tops, dt);
+    turn_tops_in_form<false>(wide, tops, dt);
     for (std::size_t k = 0; k < tops.size; ++k) {
       const std::uint32_t i = tops.body[k];
-      if (tops.small[k] == 0.0) {  // a fast turn: the scalar path with libm, from the state before the turn
-        Quat q = b.orientation[i];
-        symmetric_top_free_rotation(q, b.angular_momentum[i], b.inv_inertia[i], dt);
-        finish(i, q, b.angular_momentum[i]);
+      if (tops.small[k] == 0.0) {
+        turn_again(i);
         continue;
       }
       const Quat q{tops.qw[k], tops.qx[k], tops.qy[k], tops.qz[k]};
@@ -286,33 +315,58 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
     tops.size = 0;
   };
+  const auto flush_spheres = [&] {  // their omega and ball are stored already
+    if (spheres.size == 0) return;
+    turn_tops_in_form<true>(wide, spheres, dt);
+    for (std::size_t k = 0; k < spheres.size; ++k) {
+      const std::uint32_t i = spheres.body[k];
+      if (spheres.small[k] == 0.0) {
+        turn_again(i);
+        continue;
+      }
+      b.orientation[i] = Quat{spheres.qw[k], spheres.qx[k], spheres.qy[k], spheres.qz[k]};
+      b.axis[i] = Vec3{spheres.ax[k], spheres.ay[k], spheres.az[k]};
+    }
+    spheres.size = 0;
+  };
+  const auto queue = [](TopRows& rows, std::size_t i, const Quat& q, const Vec3& l, const Vec3& inv_i) {
+    const std::size_t k = rows.size++;
+    rows.body[k] = static_cast<std::uint32_t>(i);
+    rows.qw[k] = q.w, rows.qx[k] = q.x, rows.qy[k] = q.y, rows.qz[k] = q.z;
+    rows.lx[k] = l.x, rows.ly[k] = l.y, rows.lz[k] = l.z;
+    rows.ia[k] = inv_i.x, rows.ic[k] = inv_i.z;
+    return rows.size == TopRows::kCapacity;
+  };
   for (std::size_t i = begin; i < end; ++i) {
     if (b.inv_mass[i] == 0.0) continue;
-    b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
+    const Vec3 x = b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
+    const Vec3& l = b.angular_momentum[i];
+    if (has_axisymmetric_inertia(inv_i) && inv_i.z == inv_i.x && b.ball_count[i] == 1) {
+      // A sphere: its one ball sits at the CM (add_body), and the free turn keeps L, so omega = L / I
+      // (top_angular_velocity) and the ball's centre are known before the turn.
+      b.angular_velocity[i] = inv_i.x * l;
+      w.balls.position[b.first_ball[i]] = x;
+      if (queue(spheres, i, b.orientation[i], l, inv_i)) flush_spheres();
+      continue;
+    }
     if (has_axisymmetric_inertia(inv_i)) {
-      const std::size_t k = tops.size++;
-      const Quat& q = b.orientation[i];
-      const Vec3& l = b.angular_momentum[i];
-      tops.body[k] = static_cast<std::uint32_t>(i);
-      tops.qw[k] = q.w, tops.qx[k] = q.x, tops.qy[k] = q.y, tops.qz[k] = q.z;
-      tops.lx[k] = l.x, tops.ly[k] = l.y, tops.lz[k] = l.z;
-      tops.ia[k] = inv_i.x, tops.ic[k] = inv_i.z;
-      if (tops.size == TopRows::kCapacity) flush_tops();
+      if (queue(tops, i, b.orientation[i], l, inv_i)) flush_tops();
       continue;
     }
     Quat q = b.orientation[i];
-    Vec3 l = b.angular_momentum[i];
+    Vec3 lb = l;
     if (waiting == none) {
-      waiting = i, waiting_q = q, waiting_l = l;
+      waiting = i, waiting_q = q, waiting_l = lb;
     } else {
-      split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], q, l, inv_i, dt);
+      split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], q, lb, inv_i, dt);
       finish(waiting, waiting_q, waiting_l);
-      finish(i, q, l);
+      finish(i, q, lb);
       waiting = none;
     }
   }
   flush_tops();
+  flush_spheres();
   if (waiting != none) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
     finish(waiting, waiting_q, waiting_l);
