@@ -13,7 +13,10 @@
 # Environment: CORE (the core everything is pinned to, default 1), SETTLE_SPHERES (default 80000 steps = 0.135 s),
 # SETTLE_COMPOSITES (default 150000 steps = 0.25 s), TIMED_STEPS (default 2000), REPEATS (default 3),
 # TOLERANCE (sanity-check tolerance in per cent, default 5), PROBLEMS (default "spheres composites"),
-# CODES (default "sheetflow sheetflow_2threads lammps liggghts"; sheetflow_2threads runs on cores 0 and 1).
+# CODES (default "sheetflow sheetflow_2threads lammps liggghts"; sheetflow_2threads runs on cores 0 and 1),
+# ROUNDS (default 1): the whole set of runs that many times, the codes in reverse order every other round, and
+# the ratios taken within each round (runs minutes apart) with their median over the rounds: on a machine whose
+# speed drifts over minutes, the measure to quote (ROUNDS=3 takes about three times as long).
 #
 # LAMMPS and LIGGGHTS are benchmark tools only: this script installs the Debian packages `lammps` and
 # `liggghts` (apt-get, needs root or sudo) when `lmp` or `liggghts` is missing; nothing else in the project
@@ -33,6 +36,8 @@ repeats="${REPEATS:-3}"
 tolerance="${TOLERANCE:-5}"
 problems="${PROBLEMS:-spheres composites}"
 codes="${CODES:-sheetflow sheetflow_2threads lammps liggghts}"
+rounds="${ROUNDS:-1}"
+[[ $rounds =~ ^[1-9][0-9]*$ ]] || { echo "ROUNDS must be a positive whole number, not '$rounds'" >&2; exit 2; }
 py=/usr/bin/python3
 pin=(taskset -c "$core")
 
@@ -70,28 +75,39 @@ sed -i "s/^variable settle_steps equal .*/variable settle_steps equal $settle_co
 case_of() { [[ $1 == spheres ]] && echo spheres_4000.toml || echo composites_2000.toml; }
 settle_of() { [[ $1 == spheres ]] && echo "$settle_spheres" || echo "$settle_composites"; }
 
+# Round r's files carry the suffix _rR from the second round on (round 1: the names of a one-round run).
+suffix_of() { [[ $1 -eq 1 ]] && echo "" || echo "_r$1"; }
+reversed() { local out=""; for w in $1; do out="$w $out"; done; echo "$out"; }
+
 cd "$work"
-for p in $problems; do
-  for c in $codes; do
-    log="$work/${c}_${p}.log"
-    uptime >"$work/load_${c}_${p}.txt"
-    echo "[$(date -u +%H:%M:%S)] $c $p (settle $(settle_of "$p") steps, then $repeats x $timed timed steps; load $(sed 's/.*load average: //' "$work/load_${c}_${p}.txt")) -> $log"
-    case $c in
-      sheetflow) "${pin[@]}" "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
-      sheetflow_2threads)   # the same run on both cores: the OpenMP speed-up, threads spinning while they wait
-        OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-active}" SHEETFLOW_THREADS=2 taskset -c 0,1 "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
-      lammps)
-        "${pin[@]}" lmp -in "$p.lmp" -log none -echo none -var rigid_file composites.rigid20 >"$log" 2>&1 || true
-        if grep -q "Incorrect rigid body format" "$log"; then   # LAMMPS before 2021: 11-column infile
-          "${pin[@]}" lmp -in "$p.lmp" -log none -echo none -var rigid_file composites.rigid11 >"$log" 2>&1 || true
-        fi ;;
-      liggghts) "${pin[@]}" liggghts -in "$p.liggghts" -log none -echo none >"$log" 2>&1 || true ;;
-    esac
-    grep -q -E "^ERROR" "$log" && { echo "  $c $p failed:"; grep -E "^ERROR" "$log" | head -n 3; }
+rm -f "$work"/*_r[0-9]*.log "$work"/load_*_r[0-9]*.txt   # rounds of an earlier run
+for r in $(seq 1 "$rounds"); do
+  order="$codes"
+  [[ $((r % 2)) -eq 0 ]] && order="$(reversed "$codes")"
+  sfx="$(suffix_of "$r")"
+  [[ $rounds -gt 1 ]] && echo "== round $r of $rounds: $order"
+  for p in $problems; do
+    for c in $order; do
+      log="$work/${c}_${p}${sfx}.log"
+      uptime >"$work/load_${c}_${p}${sfx}.txt"
+      echo "[$(date -u +%H:%M:%S)] $c $p (settle $(settle_of "$p") steps, then $repeats x $timed timed steps; load $(sed 's/.*load average: //' "$work/load_${c}_${p}${sfx}.txt")) -> $log"
+      case $c in
+        sheetflow) "${pin[@]}" "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
+        sheetflow_2threads)   # the same run on both cores: the OpenMP speed-up, threads spinning while they wait
+          OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-active}" SHEETFLOW_THREADS=2 taskset -c 0,1 "$exe" "$(case_of "$p")" "$(settle_of "$p")" "$timed" "$repeats" 0.00022 >"$log" 2>&1 ;;
+        lammps)
+          "${pin[@]}" lmp -in "$p.lmp" -log none -echo none -var rigid_file composites.rigid20 >"$log" 2>&1 || true
+          if grep -q "Incorrect rigid body format" "$log"; then   # LAMMPS before 2021: 11-column infile
+            "${pin[@]}" lmp -in "$p.lmp" -log none -echo none -var rigid_file composites.rigid11 >"$log" 2>&1 || true
+          fi ;;
+        liggghts) "${pin[@]}" liggghts -in "$p.liggghts" -log none -echo none >"$log" 2>&1 || true ;;
+      esac
+      grep -q -E "^ERROR" "$log" && { echo "  $c $p failed:"; grep -E "^ERROR" "$log" | head -n 3; }
+    done
   done
 done
 
 echo
 cat "$work/versions.txt"
 echo
-"$py" "$here/compare/report.py" "$work" "$timed" "$repeats" "$tolerance"
+"$py" "$here/compare/report.py" "$work" "$timed" "$repeats" "$tolerance" "$rounds"

@@ -1,16 +1,20 @@
 #!/usr/bin/python3
 """Reads the logs of bench/compare.sh and prints the comparison table and the sanity check.
 
-    report.py WORKDIR TIMED_STEPS REPEATS TOLERANCE_PERCENT
+    report.py WORKDIR TIMED_STEPS REPEATS TOLERANCE_PERCENT [ROUNDS]
 
-Logs: WORKDIR/{sheetflow,lammps,liggghts}_{spheres,composites}.log, WORKDIR/params.txt, WORKDIR/load_*.txt.
-The table (markdown) is also written to WORKDIR/table.md.
+Logs: WORKDIR/{sheetflow,sheetflow_2threads,lammps,liggghts}_{spheres,composites}.log (round 1) and, with
+ROUNDS > 1, the same names with _r2, _r3, ... before .log; WORKDIR/params.txt, WORKDIR/load_*.txt. With one
+round the table gives each code's median of its REPEATS timed runs; with several, the median over the rounds of
+those medians, and a second table the ratios within each round and their median. The tables (markdown) are
+also written to WORKDIR/table.md.
 """
 import re
 import statistics
 import sys
 
 work, timed, repeats, tol = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4])
+rounds = int(sys.argv[5]) if len(sys.argv) > 5 else 1
 CODES = ["sheetflow", "sheetflow_2threads", "lammps", "liggghts"]
 PROBLEMS = [("spheres", 1), ("composites", 2)]   # balls per body
 
@@ -45,26 +49,47 @@ def parse_md(text, balls_per_body):
             "ke": float(final.group(1)), "settle_ke": float(settled.group(1)) if settled else float("nan")}
 
 
+def suffix(rnd):
+    return "" if rnd == 1 else f"_r{rnd}"
+
+
+def read_round(rnd):
+    """Each code's result on each problem in round rnd (1-based), keyed by (code, problem)."""
+    out = {}
+    for prob, bpb in PROBLEMS:
+        for code in CODES:
+            path = f"{work}/{code}_{prob}{suffix(rnd)}.log"
+            text = read(path)
+            if text is None:
+                continue
+            try:
+                r = parse_sheetflow(text) if code.startswith("sheetflow") else parse_md(text, bpb)
+            except (KeyError, ValueError):
+                r = None
+            if r is None or len(r["walls"]) < 1:
+                print(f"WARNING: no result in {path}")
+                continue
+            r["median"] = statistics.median(r["walls"])
+            load = read(f"{work}/load_{code}_{prob}{suffix(rnd)}.txt")
+            r["load"] = load.strip().split("load average:")[-1].strip() if load else "?"
+            out[(code, prob)] = r
+    return out
+
+
 params = dict(l.strip().split("=", 1) for l in open(f"{work}/params.txt") if "=" in l)
+by_round = [read_round(k) for k in range(1, rounds + 1)]
+# The table's entry of a code: round 1's result, its time the median over the rounds of each round's median and
+# its repeats those of every round (a single round: exactly that round's result).
 results = {}
-for prob, bpb in PROBLEMS:
-    for code in CODES:
-        text = read(f"{work}/{code}_{prob}.log")
-        if text is None:
-            continue
-        try:
-            r = parse_sheetflow(text) if code.startswith("sheetflow") else parse_md(text, bpb)
-        except (KeyError, ValueError):
-            r = None
-        if r is None or len(r["walls"]) < 1:
-            print(f"WARNING: no result in {work}/{code}_{prob}.log")
-            continue
-        r["median"] = statistics.median(r["walls"])
-        r["body_rate"] = r["bodies"] * timed / r["median"]
-        r["ball_rate"] = r["balls"] * timed / r["median"]
-        load = read(f"{work}/load_{code}_{prob}.txt")
-        r["load"] = load.strip().split("load average:")[-1].strip() if load else "?"
-        results[(code, prob)] = r
+for key, first in by_round[0].items():
+    r = dict(first)
+    kept = [rr[key] for rr in by_round if key in rr]
+    r["median"] = statistics.median(k["median"] for k in kept)
+    r["walls"] = [w for k in kept for w in k["walls"]]
+    r["load"] = ", ".join(k["load"] for k in kept) if len(kept) > 1 else first["load"]
+    r["body_rate"] = r["bodies"] * timed / r["median"]
+    r["ball_rate"] = r["balls"] * timed / r["median"]
+    results[key] = r
 
 lines = []
 lines.append(f"Same law and numbers in every code: linear spring-dashpot, k_n = 8000 N/m, k_t = 2/7 k_n = 2285.7 N/m, "
@@ -73,7 +98,8 @@ lines.append(f"Same law and numbers in every code: linear spring-dashpot, k_n = 
              f"gamma_t = 0.5 gamma_n, mu = 0.5, dt = 1.69e-6 s, skin 0.22 mm, rho = 2650 kg/m3, one core; "
              f"timed: {repeats} consecutive runs of {timed} steps on the settled bed, median wall time.")
 lines.append("")
-lines.append("| code | problem | bodies | balls | contacts/ball | steps | wall s (median of %d) | all repeats, s | body-steps/s | ball-steps/s | sheetflow ÷ this code (body-steps/s; > 1: sheetflow faster) | load avg at start |" % repeats)
+median_of = f"median of {repeats}" if rounds == 1 else f"median over {rounds} rounds of the medians of {repeats}"
+lines.append(f"| code | problem | bodies | balls | contacts/ball | steps | wall s ({median_of}) | all repeats, s | body-steps/s | ball-steps/s | sheetflow ÷ this code (body-steps/s; > 1: sheetflow faster) | load avg at start |")
 lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for prob, _ in PROBLEMS:
     sf = results.get(("sheetflow", prob))
@@ -91,8 +117,34 @@ for prob, _ in PROBLEMS:
         lines.append(f"| {code} | {prob} | {r['bodies']} | {r['balls']} | {r['cpb']:.3f} | {timed} | {r['median']:.3f} | "
                      f"{', '.join(f'{w:.3f}' for w in r['walls'])} | {r['body_rate'] / 1e6:.2f} M | {r['ball_rate'] / 1e6:.2f} M | "
                      f"{ratio} | {r['load']} |")
+if rounds > 1:
+    # Ratios within each round: the codes of one round ran minutes apart, those of different rounds up to an
+    # hour apart, so a drift of the machine's speed cancels better in these than in the ratio of the medians.
+    lines.append("")
+    lines.append(f"Ratios within each round (the codes in reverse order every other round) and their median over the {rounds} rounds:")
+    lines.append("")
+    lines.append("| problem | ratio | " + " | ".join(f"round {k}" for k in range(1, rounds + 1)) + " | median |")
+    lines.append("|---|---|" + "---|" * rounds + "---|")
+    for prob, _ in PROBLEMS:
+        for code in CODES[1:]:
+            label = ("sheetflow 2 threads ÷ 1 thread" if code == "sheetflow_2threads"
+                     else f"sheetflow ÷ {code}")
+            ratios = []
+            for rr in by_round:
+                sf, other = rr.get(("sheetflow", prob)), rr.get((code, prob))
+                if sf is None or other is None:
+                    ratios.append(None)
+                    continue
+                # body-steps/s of the numerator over the denominator's: a ratio of wall times, the other way round
+                ratios.append(sf["median"] / other["median"] if code == "sheetflow_2threads"
+                              else other["median"] / sf["median"])
+            known = [x for x in ratios if x is not None]
+            if not known:
+                continue
+            cells = " | ".join("—" if x is None else f"{x:.2f}" for x in ratios)
+            lines.append(f"| {prob} | {label} | {cells} | **{statistics.median(known):.2f}** |")
 lines.append("")
-lines.append(f"Sanity check (final state of the timed runs; flagged when more than {tol:g} % from sheetflow):")
+lines.append(f"Sanity check (final state of the timed runs of round 1; flagged when more than {tol:g} % from sheetflow):")
 lines.append("")
 lines.append("| code | problem | bed height 2<z_cm>, mm | vs sheetflow | contacts/ball | vs sheetflow | wall contacts/ball | KE/(N m g d) after settling | at the end | check |")
 lines.append("|---|---|---|---|---|---|---|---|---|---|")
