@@ -2,6 +2,7 @@
 #include "sheetflow/dynamics/rigid_body_integrator.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/parallel/wide_simd.hpp"
@@ -297,37 +298,27 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     symmetric_top_free_rotation(q, b.angular_momentum[i], b.inv_inertia[i], dt);
     finish(i, q, b.angular_momentum[i]);
   };
-  const auto flush_tops = [&] {
-    if (tops.size == 0) return;
-    turn_tops_in_form<false>(wide, tops, dt);
-    for (std::size_t k = 0; k < tops.size; ++k) {
-      const std::uint32_t i = tops.body[k];
-      if (tops.small[k] == 0.0) {
+  // Turns the queued rows and stores what they give: q, omega and the axis of a top, and its balls; q and the
+  // axis of a sphere (isotropic: std::true_type), whose omega and ball the loop below has stored already.
+  const auto flush = [&](TopRows& rows, auto isotropic) {
+    if (rows.size == 0) return;
+    turn_tops_in_form<decltype(isotropic)::value>(wide, rows, dt);
+    for (std::size_t k = 0; k < rows.size; ++k) {
+      const std::uint32_t i = rows.body[k];
+      if (rows.small[k] == 0.0) {
         turn_again(i);
         continue;
       }
-      const Quat q{tops.qw[k], tops.qx[k], tops.qy[k], tops.qz[k]};
+      const Quat q{rows.qw[k], rows.qx[k], rows.qy[k], rows.qz[k]};
+      const Vec3 axis{rows.ax[k], rows.ay[k], rows.az[k]};
       b.orientation[i] = q;  // L (world frame) is unchanged by the free turn
-      b.angular_velocity[i] = {tops.wx[k], tops.wy[k], tops.wz[k]};
-      const Vec3 axis{tops.ax[k], tops.ay[k], tops.az[k]};
       b.axis[i] = axis;
-      place_balls(w, i, b.position[i], q, axis);
-    }
-    tops.size = 0;
-  };
-  const auto flush_spheres = [&] {  // their omega and ball are stored already
-    if (spheres.size == 0) return;
-    turn_tops_in_form<true>(wide, spheres, dt);
-    for (std::size_t k = 0; k < spheres.size; ++k) {
-      const std::uint32_t i = spheres.body[k];
-      if (spheres.small[k] == 0.0) {
-        turn_again(i);
-        continue;
+      if constexpr (!decltype(isotropic)::value) {
+        b.angular_velocity[i] = {rows.wx[k], rows.wy[k], rows.wz[k]};
+        place_balls(w, i, b.position[i], q, axis);
       }
-      b.orientation[i] = Quat{spheres.qw[k], spheres.qx[k], spheres.qy[k], spheres.qz[k]};
-      b.axis[i] = Vec3{spheres.ax[k], spheres.ay[k], spheres.az[k]};
     }
-    spheres.size = 0;
+    rows.size = 0;
   };
   const auto queue = [](TopRows& rows, std::size_t i, const Quat& q, const Vec3& l, const Vec3& inv_i) {
     const std::size_t k = rows.size++;
@@ -347,11 +338,11 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
       // (top_angular_velocity) and the ball's centre are known before the turn.
       b.angular_velocity[i] = inv_i.x * l;
       w.balls.position[b.first_ball[i]] = x;
-      if (queue(spheres, i, b.orientation[i], l, inv_i)) flush_spheres();
+      if (queue(spheres, i, b.orientation[i], l, inv_i)) flush(spheres, std::true_type{});
       continue;
     }
     if (has_axisymmetric_inertia(inv_i)) {
-      if (queue(tops, i, b.orientation[i], l, inv_i)) flush_tops();
+      if (queue(tops, i, b.orientation[i], l, inv_i)) flush(tops, std::false_type{});
       continue;
     }
     Quat q = b.orientation[i];
@@ -365,8 +356,8 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
       waiting = none;
     }
   }
-  flush_tops();
-  flush_spheres();
+  flush(tops, std::false_type{});
+  flush(spheres, std::true_type{});
   if (waiting != none) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
     finish(waiting, waiting_q, waiting_l);
