@@ -2,7 +2,7 @@
 // torques, springs and counts of the plain definition: each listed pair on its own, in list order, with the
 // hidden-cap test in its written form (SPEC §3). The bed has several batches' worth of contacts, pairs on hidden
 // caps and pairs with a fixed grain. A bed of spheres takes a shorter gather (no offsets, no caps) with the same
-// bits.
+// bits, and the AVX-512 gather fills the rows of the build's own, bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -222,6 +222,80 @@ TEST(PairBatch, TheCentredGatherGivesTheBitsOfTheGeneralOne) {
   }
   EXPECT_GT(contacts, 3 * PairBatch::kCapacity);
   EXPECT_EQ(dropped, wide_simd_supported() ? 2u : 1u) << "the pair of coincident centres, in each form";
+}
+
+
+// Every row the law reads, bit for bit, up to the batch's padded end, from the build's gather and the AVX-512 one.
+void expect_same_gathered_rows(const PairBatch& own, const PairBatch& wide, bool centred, const char* what) {
+  ASSERT_EQ(own.rows, wide.rows) << what;
+  for (std::size_t k = 0; k < own.rows; ++k) {
+    EXPECT_EQ(own.ball_i[k], wide.ball_i[k]) << what << ", row " << k;
+    EXPECT_EQ(own.body_i[k], wide.body_i[k]) << what << ", row " << k;
+    EXPECT_EQ(own.body_j[k], wide.body_j[k]) << what << ", row " << k;
+    std::vector<const double*> a{own.dx,  own.dy,  own.dz,  own.ri,  own.rj,  own.sx,  own.sy,  own.sz,
+                                 own.vix, own.viy, own.viz, own.vjx, own.vjy, own.vjz, own.wix, own.wiy,
+                                 own.wiz, own.wjx, own.wjy, own.wjz, own.imi, own.imj};
+    std::vector<const double*> b{wide.dx,  wide.dy,  wide.dz,  wide.ri,  wide.rj,  wide.sx,  wide.sy,  wide.sz,
+                                 wide.vix, wide.viy, wide.viz, wide.vjx, wide.vjy, wide.vjz, wide.wix, wide.wiy,
+                                 wide.wiz, wide.wjx, wide.wjy, wide.wjz, wide.imi, wide.imj};
+    if (!centred) {
+      a.insert(a.end(), {own.oix, own.oiy, own.oiz, own.ojx, own.ojy, own.ojz, own.aix, own.aiy, own.aiz, own.ajx,
+                         own.ajy, own.ajz, own.pi, own.pj});
+      b.insert(b.end(), {wide.oix, wide.oiy, wide.oiz, wide.ojx, wide.ojy, wide.ojz, wide.aix, wide.aiy, wide.aiz,
+                         wide.ajx, wide.ajy, wide.ajz, wide.pi, wide.pj});
+    }
+    for (std::size_t q = 0; q < a.size(); ++q)
+      EXPECT_EQ(bits(a[q][k]), bits(b[q][k])) << what << ": row " << k << ", quantity " << q;
+  }
+}
+
+TEST(PairBatch, TheWideGatherGivesTheRowsOfTheBuildsOwn) {
+  if (!wide_simd_supported()) GTEST_SKIP() << "no AVX-512 here: the build's gather is the only one";
+#if SHEETFLOW_WIDE_SIMD
+  for (const bool spheres : {false, true}) {
+    World w = testing::crowded_grains(r1, 31, spheres);
+    const NeighbourList list = built_list(w);
+    ASSERT_EQ(list.centred_balls(), spheres);
+    std::vector<Vec3> springs(list.size());  // distinct in every component, so that a swapped lane shows
+    for (std::size_t p = 0; p < springs.size(); ++p) {
+      const auto x = static_cast<double>(p);
+      springs[p] = Vec3{1e-6 * std::sin(1.0 + x), 2e-6 * std::cos(2.0 + x), 1e-7 * std::sin(3.0 * x)};
+    }
+    std::size_t contacts = 0, across = 0, capped = 0;
+    for (std::size_t p = 0; p < list.size();) {
+      PairBatch own;
+      const std::size_t next = detail::fill_touching(w, list.first().data(), list.second().data(), p, list.size(), own);
+      if (own.size > 0) {
+        for (const bool cap_filter : {false, true}) {  // the rows left: with caps
+          PairBatch wide = own;
+          if (spheres) {
+            detail::gather_touching_centred(w, list.first().data(), list.second().data(), springs.data(), own);
+            detail::gather_touching_wide<true>(w, list.first().data(), list.second().data(), springs.data(), false,
+                                               wide);
+          } else {
+            detail::gather_touching(w, list.first().data(), list.second().data(), springs.data(), cap_filter, own);
+            detail::gather_touching_wide<false>(w, list.first().data(), list.second().data(), springs.data(),
+                                                cap_filter, wide);
+          }
+          expect_same_gathered_rows(own, wide, spheres, spheres ? "spheres" : cap_filter ? "grains" : "grains, no caps");
+          if (spheres) break;
+        }
+        for (std::size_t k = 0; k < own.size; ++k) {
+          const Vec3 raw = w.balls.position[list.second()[own.pair[k]]] - w.balls.position[own.ball_i[k]];
+          across += std::abs(own.dx[k] - raw.x) > r1 || std::abs(own.dy[k] - raw.y) > r1;
+          capped += own.pi[k] != 0.0;
+        }
+        contacts += own.size;
+      }
+      p = next;
+    }
+    EXPECT_GT(contacts, 3 * PairBatch::kCapacity) << "several batches, the last one padded";
+    EXPECT_GT(across, 0u) << "pairs across the periodic sides: the minimum image in the rows";
+    if (!spheres) {
+      EXPECT_GT(capped, 0u) << "balls with a cap: the cap rows";
+    }
+  }
+#endif
 }
 
 }  // namespace

@@ -108,10 +108,11 @@ void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const Conta
   for (std::size_t p = pair_begin; p < pair_end;) {
     const std::size_t next = fill_touching(w, list.first().data(), list.second().data(), p, pair_end, b);
     if (centred) {
-      gather_touching_centred(w, list.first().data(), list.second().data(), springs, b);
+      gather_touching_in_form<true>(wide, w, list.first().data(), list.second().data(), springs, false, b);
       batch_forces_in_form<Law, true>(wide, law, dt, b, springs);
     } else {
-      gather_touching(w, list.first().data(), list.second().data(), springs, opt.hidden_cap_filter, b);
+      gather_touching_in_form<false>(wide, w, list.first().data(), list.second().data(), springs,
+                                     opt.hidden_cap_filter, b);
       batch_forces_in_form<Law, false>(wide, law, dt, b, springs);
     }
     for (std::size_t k = 0; k < b.size; ++k) {

@@ -1,18 +1,24 @@
 // Ball-pair contacts a batch at a time, so that the contact law runs several contacts per instruction
 // (SIMD). Three passes per batch: (1) the distance test over listed pairs, keeping the touching ones'
 // indices without a branch; (2) gathering each touching pair's balls, bodies and spring into
-// structure-of-arrays rows; (3) the law over the batch, one plain loop of arithmetic and selects the compiler vectorizes;
-// then the forces are added to the bodies in list order, as the one-pair-at-a-time loop added them.
-// Same arithmetic as that loop (SPEC §3), same order of sums. docs/PERFORMANCE.md, session 10.
+// structure-of-arrays rows (with AVX-512, each 3-vector by one load and shuffles: session 30); (3) the law over the
+// batch, one plain loop of arithmetic and selects the compiler vectorizes; then the forces are added to the bodies
+// in list order, as the one-pair-at-a-time loop added them. Same arithmetic as that loop (SPEC §3), same order of
+// sums. docs/PERFORMANCE.md, session 10.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "sheetflow/math/vec3.hpp"
 #include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world.hpp"
+
+#if SHEETFLOW_WIDE_SIMD
+#include <immintrin.h>
+#endif
 
 namespace sheetflow {
 
@@ -36,6 +42,9 @@ struct alignas(64) PairBatch {
   double imi[kCapacity], imj[kCapacity];
   double aix[kCapacity], aiy[kCapacity], aiz[kCapacity], ajx[kCapacity], ajy[kCapacity], ajz[kCapacity];
   double pi[kCapacity], pj[kCapacity];
+  // Scratch of the AVX-512 gather: the balls' centres (m) and cap sides.
+  double cix[kCapacity], ciy[kCapacity], ciz[kCapacity], cjx[kCapacity], cjy[kCapacity], cjz[kCapacity];
+  double side_i[kCapacity], side_j[kCapacity];
   // Results: force on body i (N; j gets its negative), torques about each CM (N m), the unit normal,
   // the overlap (m) and whether the contact counts (1) or falls on a hidden cap (0).
   double fx[kCapacity], fy[kCapacity], fz[kCapacity];
@@ -124,6 +133,106 @@ inline void gather_touching_centred(const World& w, const std::uint32_t* first, 
     const std::uint32_t p = b.pair[std::min(k, b.size - 1)];
     gather_motion(w, p, first[p], second[p], springs, image, k, b);
   }
+}
+
+#if SHEETFLOW_WIDE_SIMD
+// Eight 3-vectors, those of rows k .. k + 7 (each with a fourth lane), stored as three rows of eight: halves
+// joined, x y z parted, the halves' components put together (vector shuffles instead of 24 scalar stores).
+using WideRow = double __attribute__((vector_size(64)));
+using Vec3Lanes = double __attribute__((vector_size(32)));
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void store_rows(const Vec3Lanes (&v)[8],
+                                                                                        double* x, double* y,
+                                                                                        double* z) {
+  const WideRow a = __builtin_shufflevector(v[0], v[1], 0, 1, 2, 3, 4, 5, 6, 7);  // x0 y0 z0 . x1 y1 z1 .
+  const WideRow b = __builtin_shufflevector(v[2], v[3], 0, 1, 2, 3, 4, 5, 6, 7);
+  const WideRow c = __builtin_shufflevector(v[4], v[5], 0, 1, 2, 3, 4, 5, 6, 7);
+  const WideRow d = __builtin_shufflevector(v[6], v[7], 0, 1, 2, 3, 4, 5, 6, 7);
+  const WideRow xy03 = __builtin_shufflevector(a, b, 0, 4, 8, 12, 1, 5, 9, 13);  // x0 x1 x2 x3 y0 y1 y2 y3
+  const WideRow xy47 = __builtin_shufflevector(c, d, 0, 4, 8, 12, 1, 5, 9, 13);
+  const Vec3Lanes z03 = __builtin_shufflevector(a, b, 2, 6, 10, 14), z47 = __builtin_shufflevector(c, d, 2, 6, 10, 14);
+  const WideRow rx = __builtin_shufflevector(xy03, xy47, 0, 1, 2, 3, 8, 9, 10, 11);
+  const WideRow ry = __builtin_shufflevector(xy03, xy47, 4, 5, 6, 7, 12, 13, 14, 15);
+  const WideRow rz = __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 4, 5, 6, 7);
+  std::memcpy(x, &rx, sizeof rx), std::memcpy(y, &ry, sizeof ry), std::memcpy(z, &rz, sizeof rz);
+}
+
+// Rows k .. k + 7 of at[index[0 .. 7]].
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void rows_of(const Vec3* at,
+                                                                                     const std::uint32_t* index,
+                                                                                     double* x, double* y, double* z) {
+  Vec3Lanes v[8];
+  for (int l = 0; l < 8; ++l) v[l] = _mm256_maskz_loadu_pd(0x7, &at[index[l]].x);  // x y z, no read beyond
+  store_rows(v, x, y, z);
+}
+
+// Pass 2 (gather_touching, or gather_touching_centred if Centred) in the AVX-512 form: each 3-vector by one
+// masked load and its rows by the shuffles above, the indices, radii, inverse masses and cap planes as the build's
+// form has them; then the separation, the offsets from the CMs and the cap rows from those rows, by the build's
+// form's expressions. The same rows bit for bit (PairBatch.TheWideGatherGivesTheRowsOfTheBuildsOwn).
+template <bool Centred>
+SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const std::uint32_t* first, const std::uint32_t* second,
+                                                const Vec3* springs, bool cap_filter, PairBatch& b) {
+  const auto& bodies = w.bodies;
+  const auto& balls = w.balls;
+  b.rows = (b.size + PairBatch::kLanes - 1) / PairBatch::kLanes * PairBatch::kLanes;
+  for (std::size_t k0 = 0; k0 < b.rows; k0 += 8) {
+    std::uint32_t pair[8], ball_j[8];
+    for (std::size_t l = 0; l < 8; ++l) {
+      const std::size_t k = k0 + l;
+      const std::uint32_t p = b.pair[std::min(k, b.size - 1)], i = first[p], j = second[p];
+      const std::uint32_t bi = balls.body[i], bj = balls.body[j];
+      pair[l] = p, ball_j[l] = j;
+      b.ball_i[k] = i, b.body_i[k] = bi, b.body_j[k] = bj;
+      b.ri[k] = balls.radius[i], b.rj[k] = balls.radius[j];
+      b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
+      if constexpr (!Centred) {
+        const double si = cap_filter ? balls.cap_side[i] : 0.0, sj = cap_filter ? balls.cap_side[j] : 0.0;
+        b.side_i[k] = si, b.side_j[k] = sj;
+        b.pi[k] = si != 0.0 ? si * balls.cap_plane[i] : 0.0, b.pj[k] = sj != 0.0 ? sj * balls.cap_plane[j] : 0.0;
+      }
+    }
+    rows_of(balls.position.data(), b.ball_i + k0, b.cix + k0, b.ciy + k0, b.ciz + k0);
+    rows_of(balls.position.data(), ball_j, b.cjx + k0, b.cjy + k0, b.cjz + k0);
+    rows_of(springs, pair, b.sx + k0, b.sy + k0, b.sz + k0);
+    rows_of(bodies.velocity.data(), b.body_i + k0, b.vix + k0, b.viy + k0, b.viz + k0);
+    rows_of(bodies.velocity.data(), b.body_j + k0, b.vjx + k0, b.vjy + k0, b.vjz + k0);
+    rows_of(bodies.angular_velocity.data(), b.body_i + k0, b.wix + k0, b.wiy + k0, b.wiz + k0);
+    rows_of(bodies.angular_velocity.data(), b.body_j + k0, b.wjx + k0, b.wjy + k0, b.wjz + k0);
+    if constexpr (!Centred) {  // the CMs into the offset rows, the axes into the cap rows, made good below
+      rows_of(bodies.position.data(), b.body_i + k0, b.oix + k0, b.oiy + k0, b.oiz + k0);
+      rows_of(bodies.position.data(), b.body_j + k0, b.ojx + k0, b.ojy + k0, b.ojz + k0);
+      rows_of(bodies.axis.data(), b.body_i + k0, b.aix + k0, b.aiy + k0, b.aiz + k0);
+      rows_of(bodies.axis.data(), b.body_j + k0, b.ajx + k0, b.ajy + k0, b.ajz + k0);
+    }
+  }
+  const PeriodicImage image = w.box.image();
+  for (std::size_t k = 0; k < b.rows; ++k) {
+    const Vec3 ci{b.cix[k], b.ciy[k], b.ciz[k]}, cj{b.cjx[k], b.cjy[k], b.cjz[k]};
+    const Vec3 d = image(cj - ci);
+    b.dx[k] = d.x, b.dy[k] = d.y, b.dz[k] = d.z;
+    if constexpr (!Centred) {
+      const Vec3 oi = ci - Vec3{b.oix[k], b.oiy[k], b.oiz[k]}, oj = cj - Vec3{b.ojx[k], b.ojy[k], b.ojz[k]};
+      b.oix[k] = oi.x, b.oiy[k] = oi.y, b.oiz[k] = oi.z, b.ojx[k] = oj.x, b.ojy[k] = oj.y, b.ojz[k] = oj.z;
+      const double si = b.side_i[k], sj = b.side_j[k];
+      const Vec3 ai = si != 0.0 ? si * Vec3{b.aix[k], b.aiy[k], b.aiz[k]} : Vec3{};
+      const Vec3 aj = sj != 0.0 ? sj * Vec3{b.ajx[k], b.ajy[k], b.ajz[k]} : Vec3{};
+      b.aix[k] = ai.x, b.aiy[k] = ai.y, b.aiz[k] = ai.z, b.ajx[k] = aj.x, b.ajy[k] = aj.y, b.ajz[k] = aj.z;
+    }
+  }
+}
+#endif
+
+// Pass 2 in the form chosen for the processor (wide: wide_simd_available()); Centred: gather_touching_centred.
+template <bool Centred>
+inline void gather_touching_in_form(bool wide, const World& w, const std::uint32_t* first, const std::uint32_t* second,
+                                    const Vec3* springs, bool cap_filter, PairBatch& b) {
+#if SHEETFLOW_WIDE_SIMD
+  if (wide) return gather_touching_wide<Centred>(w, first, second, springs, cap_filter, b);
+#else
+  (void)wide;
+#endif
+  if constexpr (Centred) gather_touching_centred(w, first, second, springs, b);
+  else gather_touching(w, first, second, springs, cap_filter, b);
 }
 
 // Pass 3: the contact law over the batch; springs back into the list. One loop of arithmetic and selects.

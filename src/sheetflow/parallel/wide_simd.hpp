@@ -1,5 +1,5 @@
-// The engine's few vectorized loops (the contact law over a batch of contacts, the free turns of a batch of
-// symmetric tops) each in two compiled forms: the build's own (AVX2 with the default x86-64-v3 target) and,
+// The engine's few vectorized loops (the contact law over a batch of contacts and its gather, the free turns of a
+// batch of symmetric tops) each in two compiled forms: the build's own (AVX2 with the default x86-64-v3 target) and,
 // with GCC on x86-64, an AVX-512 one, 8 doubles per instruction, chosen at run time where the processor has it.
 // A loop's two forms run the same operations on each lane, so they give the same bits
 // (tests/engine/wide_simd_test.cpp); docs/PERFORMANCE.md, session 22.
