@@ -9,6 +9,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "../testing/scene.hpp"
@@ -249,6 +251,50 @@ void expect_same_gathered_rows(const PairBatch& own, const PairBatch& wide, bool
   }
 }
 
+// The touching pairs of the whole list, batch after batch, as the distance test in the given form finds them.
+std::vector<std::uint32_t> touching_pairs(const World& w, const NeighbourList& list, bool wide) {
+  std::vector<std::uint32_t> found;
+  for (std::size_t p = 0; p < list.size();) {
+    PairBatch b;
+    p = detail::fill_touching_in_form(wide, w, list.first().data(), list.second().data(), p, list.size(), b);
+    found.insert(found.end(), b.pair, b.pair + b.size);
+  }
+  return found;
+}
+
+TEST(PairBatch, TheWideTestFindsTheSamePairs) {
+  if (!wide_simd_supported()) GTEST_SKIP() << "no AVX-512 here: the build's distance test is the only one";
+  // Pairs of spheres set apart by their reach to within a few units in the last place, in every direction and
+  // across the periodic sides: where a test rounding otherwise than the build's would decide otherwise.
+  World w = testing::empty_world({0.0, 0.0, 0.0}, {12.0 * r1, 12.0 * r1, 40.0 * r1});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    BodyInit a, b;
+    a.position = {12.0 * r1 * u(rng), 12.0 * r1 * u(rng), 4.0 * r1 + 32.0 * r1 * u(rng)};
+    const double phi = 2.0 * std::numbers::pi * u(rng), c = 2.0 * u(rng) - 1.0, s = std::sqrt(1.0 - c * c);
+    const double reach = (k % 2 == 0 ? 2.0 : 1.8) * r1;
+    const double apart = reach * (1.0 + 1e-16 * static_cast<double>(k % 9 - 4));
+    b.position = w.box.wrap(a.position + apart * Vec3{s * std::cos(phi), s * std::sin(phi), c});
+    add_body(w, CompositeShape::sphere(r1), 2650.0, a);
+    add_body(w, CompositeShape::sphere(k % 2 == 0 ? r1 : 0.8 * r1), 2650.0, b);
+  }
+  update_derived_state(w);
+  const NeighbourList list = built_list(w);
+  std::size_t close = 0;
+  for (std::size_t p = 0; p < list.size(); ++p) {
+    const std::uint32_t i = list.first()[p], j = list.second()[p];
+    const double reach = w.balls.radius[i] + w.balls.radius[j];
+    close += std::abs(norm2(w.box.minimum_image(w.balls.position[j] - w.balls.position[i])) / (reach * reach) - 1.0) <
+             1e-15;
+  }
+  const std::vector<std::uint32_t> own = touching_pairs(w, list, false), wide = touching_pairs(w, list, true);
+  EXPECT_GT(close, 250u) << "pairs within an ulp or so of touching";
+  EXPECT_GT(own.size(), 100u);
+  EXPECT_LT(own.size(), list.size() - 100u) << "some touch, some do not";
+  EXPECT_EQ(own, wide);
+}
+
 TEST(PairBatch, TheWideGatherGivesTheRowsOfTheBuildsOwn) {
   if (!wide_simd_supported()) GTEST_SKIP() << "no AVX-512 here: the build's gather is the only one";
 #if SHEETFLOW_WIDE_SIMD
@@ -262,26 +308,31 @@ TEST(PairBatch, TheWideGatherGivesTheRowsOfTheBuildsOwn) {
       springs[p] = Vec3{1e-6 * std::sin(1.0 + x), 2e-6 * std::cos(2.0 + x), 1e-7 * std::sin(3.0 * x)};
     }
     std::size_t contacts = 0, across = 0, capped = 0;
+    const std::uint32_t* first = list.first().data();
+    const std::uint32_t* second = list.second().data();
     for (std::size_t p = 0; p < list.size();) {
-      PairBatch own;
-      const std::size_t next = detail::fill_touching(w, list.first().data(), list.second().data(), p, list.size(), own);
+      // The wide test's batch, then the build's over the same listed pairs: the same touching pairs.
+      PairBatch wide_found, own;
+      const std::size_t next = detail::fill_touching_wide(w, first, second, p, list.size(), wide_found);
+      ASSERT_EQ(detail::fill_touching(w, first, second, p, next, own), next);
+      ASSERT_EQ(own.size, wide_found.size);
       if (own.size > 0) {
         for (const bool cap_filter : {false, true}) {  // the rows left: with caps
-          PairBatch wide = own;
+          PairBatch wide = wide_found;
           if (spheres) {
-            detail::gather_touching_centred(w, list.first().data(), list.second().data(), springs.data(), own);
-            detail::gather_touching_wide<true>(w, list.first().data(), list.second().data(), springs.data(), false,
-                                               wide);
+            detail::gather_touching_centred(w, first, second, springs.data(), own);
+            detail::gather_touching_wide<true>(w, springs.data(), false, wide);
           } else {
-            detail::gather_touching(w, list.first().data(), list.second().data(), springs.data(), cap_filter, own);
-            detail::gather_touching_wide<false>(w, list.first().data(), list.second().data(), springs.data(),
-                                                cap_filter, wide);
+            detail::gather_touching(w, first, second, springs.data(), cap_filter, own);
+            detail::gather_touching_wide<false>(w, springs.data(), cap_filter, wide);
           }
-          expect_same_gathered_rows(own, wide, spheres, spheres ? "spheres" : cap_filter ? "grains" : "grains, no caps");
+          for (std::size_t k = 0; k < own.rows; ++k) EXPECT_EQ(own.pair[std::min(k, own.size - 1)], wide.pair[k]);
+          expect_same_gathered_rows(own, wide, spheres,
+                                    spheres ? "spheres" : cap_filter ? "grains" : "grains, no caps");
           if (spheres) break;
         }
         for (std::size_t k = 0; k < own.size; ++k) {
-          const Vec3 raw = w.balls.position[list.second()[own.pair[k]]] - w.balls.position[own.ball_i[k]];
+          const Vec3 raw = w.balls.position[second[own.pair[k]]] - w.balls.position[own.ball_i[k]];
           across += std::abs(own.dx[k] - raw.x) > r1 || std::abs(own.dy[k] - raw.y) > r1;
           capped += own.pi[k] != 0.0;
         }
@@ -289,7 +340,7 @@ TEST(PairBatch, TheWideGatherGivesTheRowsOfTheBuildsOwn) {
       }
       p = next;
     }
-    EXPECT_GT(contacts, 3 * PairBatch::kCapacity) << "several batches, the last one padded";
+    EXPECT_GT(contacts, 3 * PairBatch::kCapacity) << "several batches, the last ones padded";
     EXPECT_GT(across, 0u) << "pairs across the periodic sides: the minimum image in the rows";
     if (!spheres) {
       EXPECT_GT(capped, 0u) << "balls with a cap: the cap rows";

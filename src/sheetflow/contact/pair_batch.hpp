@@ -31,6 +31,7 @@ struct alignas(64) PairBatch {
   static constexpr std::size_t kLanes = kWideSimdLanes;
   std::size_t size = 0, rows = 0;
   std::uint32_t pair[kCapacity], ball_i[kCapacity], body_i[kCapacity], body_j[kCapacity];
+  std::uint32_t ball_j[kCapacity];  // of the AVX-512 forms only
   // Separation j - i (minimum image, m), radii (m), spring history (m).
   double dx[kCapacity], dy[kCapacity], dz[kCapacity], ri[kCapacity], rj[kCapacity];
   double sx[kCapacity], sy[kCapacity], sz[kCapacity];
@@ -42,7 +43,7 @@ struct alignas(64) PairBatch {
   double imi[kCapacity], imj[kCapacity];
   double aix[kCapacity], aiy[kCapacity], aiz[kCapacity], ajx[kCapacity], ajy[kCapacity], ajz[kCapacity];
   double pi[kCapacity], pj[kCapacity];
-  // Scratch of the AVX-512 gather: the balls' centres (m) and cap sides.
+  // Of the AVX-512 forms only: the balls' centres (m) and cap sides.
   double cix[kCapacity], ciy[kCapacity], ciz[kCapacity], cjx[kCapacity], cjy[kCapacity], cjz[kCapacity];
   double side_i[kCapacity], side_j[kCapacity];
   // Results: force on body i (N; j gets its negative), torques about each CM (N m), the unit normal,
@@ -140,9 +141,9 @@ inline void gather_touching_centred(const World& w, const std::uint32_t* first, 
 // joined, x y z parted, the halves' components put together (vector shuffles instead of 24 scalar stores).
 using WideRow = double __attribute__((vector_size(64)));
 using Vec3Lanes = double __attribute__((vector_size(32)));
-[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void store_rows(const Vec3Lanes (&v)[8],
-                                                                                        double* x, double* y,
-                                                                                        double* z) {
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void transpose(const Vec3Lanes (&v)[8],
+                                                                                       WideRow& x, WideRow& y,
+                                                                                       WideRow& z) {
   const WideRow a = __builtin_shufflevector(v[0], v[1], 0, 1, 2, 3, 4, 5, 6, 7);  // x0 y0 z0 . x1 y1 z1 .
   const WideRow b = __builtin_shufflevector(v[2], v[3], 0, 1, 2, 3, 4, 5, 6, 7);
   const WideRow c = __builtin_shufflevector(v[4], v[5], 0, 1, 2, 3, 4, 5, 6, 7);
@@ -150,40 +151,108 @@ using Vec3Lanes = double __attribute__((vector_size(32)));
   const WideRow xy03 = __builtin_shufflevector(a, b, 0, 4, 8, 12, 1, 5, 9, 13);  // x0 x1 x2 x3 y0 y1 y2 y3
   const WideRow xy47 = __builtin_shufflevector(c, d, 0, 4, 8, 12, 1, 5, 9, 13);
   const Vec3Lanes z03 = __builtin_shufflevector(a, b, 2, 6, 10, 14), z47 = __builtin_shufflevector(c, d, 2, 6, 10, 14);
-  const WideRow rx = __builtin_shufflevector(xy03, xy47, 0, 1, 2, 3, 8, 9, 10, 11);
-  const WideRow ry = __builtin_shufflevector(xy03, xy47, 4, 5, 6, 7, 12, 13, 14, 15);
-  const WideRow rz = __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 4, 5, 6, 7);
-  std::memcpy(x, &rx, sizeof rx), std::memcpy(y, &ry, sizeof ry), std::memcpy(z, &rz, sizeof rz);
+  x = __builtin_shufflevector(xy03, xy47, 0, 1, 2, 3, 8, 9, 10, 11);
+  y = __builtin_shufflevector(xy03, xy47, 4, 5, 6, 7, 12, 13, 14, 15);
+  z = __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
+// at[index[0 .. 7]] as three rows of eight.
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void load_transposed(
+    const Vec3* at, const std::uint32_t* index, WideRow& x, WideRow& y, WideRow& z) {
+  Vec3Lanes v[8];
+  for (int l = 0; l < 8; ++l) v[l] = _mm256_maskz_loadu_pd(0x7, &at[index[l]].x);  // x y z, no read beyond
+  transpose(v, x, y, z);
 }
 
 // Rows k .. k + 7 of at[index[0 .. 7]].
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void rows_of(const Vec3* at,
                                                                                      const std::uint32_t* index,
                                                                                      double* x, double* y, double* z) {
-  Vec3Lanes v[8];
-  for (int l = 0; l < 8; ++l) v[l] = _mm256_maskz_loadu_pd(0x7, &at[index[l]].x);  // x y z, no read beyond
-  store_rows(v, x, y, z);
+  WideRow rx, ry, rz;
+  load_transposed(at, index, rx, ry, rz);
+  std::memcpy(x, &rx, sizeof rx), std::memcpy(y, &ry, sizeof ry), std::memcpy(z, &rz, sizeof rz);
 }
 
-// Pass 2 (gather_touching, or gather_touching_centred if Centred) in the AVX-512 form: each 3-vector by one
-// masked load and its rows by the shuffles above, the indices, radii, inverse masses and cap planes as the build's
-// form has them; then the separation, the offsets from the CMs and the cap rows from those rows, by the build's
-// form's expressions. The same rows bit for bit (PairBatch.TheWideGatherGivesTheRowsOfTheBuildsOwn).
+// The lanes of v that keep selects, in order, from row on (eight doubles written: the row has room).
+[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void store_kept(__mmask8 keep, WideRow v,
+                                                                                        double* row) {
+  _mm512_storeu_pd(row, _mm512_maskz_compress_pd(keep, v));
+}
+
+// Pass 1 (fill_touching) in the AVX-512 form: eight listed pairs at a time, their balls' centres by one masked load
+// each and shuffles, the test by the build's form's arithmetic on each lane (PeriodicImage and norm2 written out),
+// and the touching pairs' indices, balls, separations, radii and ball centres compressed into the batch's rows for
+// gather_touching_wide. A batch ends when fewer than eight rows are left (a contact's result does not depend on
+// where its batch starts or ends). The same touching pairs (PairBatch.TheWideTestFindsTheSamePairs).
+SHEETFLOW_AVX512_FORM inline std::size_t fill_touching_wide(const World& w, const std::uint32_t* first,
+                                                            const std::uint32_t* second, std::size_t p,
+                                                            std::size_t end, PairBatch& b) {
+  const PeriodicImage image = w.box.image();
+  const Vec3* pos = w.balls.position.data();
+  const double* radius = w.balls.radius.data();
+  std::size_t n = 0;
+  const WideRow lx = WideRow{} + image.lx, ly = WideRow{} + image.ly;
+  const WideRow inv_lx = WideRow{} + image.inv_lx, inv_ly = WideRow{} + image.inv_ly;
+  for (; p < end && n + 8 <= PairBatch::kCapacity;) {
+    const std::size_t m = std::min<std::size_t>(8, end - p);
+    // Lanes past the end read ball 0 (a masked load's zero); their test is dropped.
+    const auto lanes = static_cast<__mmask8>((1u << m) - 1u);
+    const __m256i iv = _mm256_maskz_loadu_epi32(lanes, first + p), jv = _mm256_maskz_loadu_epi32(lanes, second + p);
+    alignas(32) std::uint32_t i[8], j[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(i), iv), _mm256_store_si256(reinterpret_cast<__m256i*>(j), jv);
+    WideRow cix, ciy, ciz, cjx, cjy, cjz, reach;
+    load_transposed(pos, i, cix, ciy, ciz);
+    load_transposed(pos, j, cjx, cjy, cjz);
+    // PeriodicImage and norm2 written out on rows of eight (nearbyint: rounding in the current mode, quietly).
+    WideRow dx = cjx - cix, dy = cjy - ciy;
+    const WideRow dz = cjz - ciz;
+    dx -= lx * WideRow(_mm512_maskz_roundscale_pd(0xFF, dx * inv_lx, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
+    dy -= ly * WideRow(_mm512_maskz_roundscale_pd(0xFF, dy * inv_ly, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
+    const WideRow r_i = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, iv, radius, 8);
+    const WideRow r_j = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, jv, radius, 8);
+    reach = r_i + r_j;
+    const WideRow d2 = dx * dx + dy * dy + dz * dz;
+    const unsigned touching = _mm512_mask_cmp_pd_mask(lanes, d2, reach * reach, _CMP_LT_OQ);
+    const __m256i index =
+        _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(p)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + n),
+                        _mm256_maskz_compress_epi32(static_cast<__mmask8>(touching), index));
+    // The touching pairs' balls, separations, radii and ball centres, for the gather.
+    const auto keep = static_cast<__mmask8>(touching);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.ball_i + n), _mm256_maskz_compress_epi32(keep, iv));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.ball_j + n), _mm256_maskz_compress_epi32(keep, jv));
+    store_kept(keep, dx, b.dx + n), store_kept(keep, dy, b.dy + n), store_kept(keep, dz, b.dz + n);
+    store_kept(keep, r_i, b.ri + n), store_kept(keep, r_j, b.rj + n);
+    store_kept(keep, cix, b.cix + n), store_kept(keep, ciy, b.ciy + n), store_kept(keep, ciz, b.ciz + n);
+    store_kept(keep, cjx, b.cjx + n), store_kept(keep, cjy, b.cjy + n), store_kept(keep, cjz, b.cjz + n);
+    n += static_cast<std::size_t>(__builtin_popcount(touching));
+    p += m;
+  }
+  b.size = n;
+  return p;
+}
+
+// Pass 2 (gather_touching, or gather_touching_centred if Centred) in the AVX-512 form, after fill_touching_wide
+// (whose rows of balls, separations, radii and ball centres it completes): each 3-vector by one masked load and its
+// rows by the shuffles above, the bodies, inverse masses and cap planes as the build's form has them; then the
+// offsets from the CMs and the cap rows from those rows, by the build's form's expressions. The same rows bit for
+// bit (PairBatch.TheWideGatherGivesTheRowsOfTheBuildsOwn).
 template <bool Centred>
-SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const std::uint32_t* first, const std::uint32_t* second,
-                                                const Vec3* springs, bool cap_filter, PairBatch& b) {
+SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const Vec3* springs, bool cap_filter, PairBatch& b) {
   const auto& bodies = w.bodies;
   const auto& balls = w.balls;
   b.rows = (b.size + PairBatch::kLanes - 1) / PairBatch::kLanes * PairBatch::kLanes;
+  for (std::size_t k = b.size; k < b.rows; ++k) {  // padding: the last pair again
+    const std::size_t z = b.size - 1;
+    b.pair[k] = b.pair[z], b.ball_i[k] = b.ball_i[z], b.ball_j[k] = b.ball_j[z];
+    b.dx[k] = b.dx[z], b.dy[k] = b.dy[z], b.dz[k] = b.dz[z], b.ri[k] = b.ri[z], b.rj[k] = b.rj[z];
+    b.cix[k] = b.cix[z], b.ciy[k] = b.ciy[z], b.ciz[k] = b.ciz[z];
+    b.cjx[k] = b.cjx[z], b.cjy[k] = b.cjy[z], b.cjz[k] = b.cjz[z];
+  }
   for (std::size_t k0 = 0; k0 < b.rows; k0 += 8) {
-    std::uint32_t pair[8], ball_j[8];
-    for (std::size_t l = 0; l < 8; ++l) {
-      const std::size_t k = k0 + l;
-      const std::uint32_t p = b.pair[std::min(k, b.size - 1)], i = first[p], j = second[p];
-      const std::uint32_t bi = balls.body[i], bj = balls.body[j];
-      pair[l] = p, ball_j[l] = j;
-      b.ball_i[k] = i, b.body_i[k] = bi, b.body_j[k] = bj;
-      b.ri[k] = balls.radius[i], b.rj[k] = balls.radius[j];
+    for (std::size_t k = k0; k < k0 + 8; ++k) {
+      const std::uint32_t i = b.ball_i[k], j = b.ball_j[k], bi = balls.body[i], bj = balls.body[j];
+      b.body_i[k] = bi, b.body_j[k] = bj;
       b.imi[k] = bodies.inv_mass[bi], b.imj[k] = bodies.inv_mass[bj];
       if constexpr (!Centred) {
         const double si = cap_filter ? balls.cap_side[i] : 0.0, sj = cap_filter ? balls.cap_side[j] : 0.0;
@@ -191,9 +260,7 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const std::uint3
         b.pi[k] = si != 0.0 ? si * balls.cap_plane[i] : 0.0, b.pj[k] = sj != 0.0 ? sj * balls.cap_plane[j] : 0.0;
       }
     }
-    rows_of(balls.position.data(), b.ball_i + k0, b.cix + k0, b.ciy + k0, b.ciz + k0);
-    rows_of(balls.position.data(), ball_j, b.cjx + k0, b.cjy + k0, b.cjz + k0);
-    rows_of(springs, pair, b.sx + k0, b.sy + k0, b.sz + k0);
+    rows_of(springs, b.pair + k0, b.sx + k0, b.sy + k0, b.sz + k0);
     rows_of(bodies.velocity.data(), b.body_i + k0, b.vix + k0, b.viy + k0, b.viz + k0);
     rows_of(bodies.velocity.data(), b.body_j + k0, b.vjx + k0, b.vjy + k0, b.vjz + k0);
     rows_of(bodies.angular_velocity.data(), b.body_i + k0, b.wix + k0, b.wiy + k0, b.wiz + k0);
@@ -205,12 +272,9 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const std::uint3
       rows_of(bodies.axis.data(), b.body_j + k0, b.ajx + k0, b.ajy + k0, b.ajz + k0);
     }
   }
-  const PeriodicImage image = w.box.image();
-  for (std::size_t k = 0; k < b.rows; ++k) {
-    const Vec3 ci{b.cix[k], b.ciy[k], b.ciz[k]}, cj{b.cjx[k], b.cjy[k], b.cjz[k]};
-    const Vec3 d = image(cj - ci);
-    b.dx[k] = d.x, b.dy[k] = d.y, b.dz[k] = d.z;
-    if constexpr (!Centred) {
+  if constexpr (!Centred) {
+    for (std::size_t k = 0; k < b.rows; ++k) {
+      const Vec3 ci{b.cix[k], b.ciy[k], b.ciz[k]}, cj{b.cjx[k], b.cjy[k], b.cjz[k]};
       const Vec3 oi = ci - Vec3{b.oix[k], b.oiy[k], b.oiz[k]}, oj = cj - Vec3{b.ojx[k], b.ojy[k], b.ojz[k]};
       b.oix[k] = oi.x, b.oiy[k] = oi.y, b.oiz[k] = oi.z, b.ojx[k] = oj.x, b.ojy[k] = oj.y, b.ojz[k] = oj.z;
       const double si = b.side_i[k], sj = b.side_j[k];
@@ -222,12 +286,24 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const std::uint3
 }
 #endif
 
-// Pass 2 in the form chosen for the processor (wide: wide_simd_available()); Centred: gather_touching_centred.
+// Pass 1 in the form chosen for the processor (wide: wide_simd_available(), read once by the caller, who gathers in
+// the same form).
+inline std::size_t fill_touching_in_form(bool wide, const World& w, const std::uint32_t* first,
+                                         const std::uint32_t* second, std::size_t p, std::size_t end, PairBatch& b) {
+#if SHEETFLOW_WIDE_SIMD
+  if (wide) return fill_touching_wide(w, first, second, p, end, b);
+#else
+  (void)wide;
+#endif
+  return fill_touching(w, first, second, p, end, b);
+}
+
+// Pass 2 in the form of pass 1 (wide: wide_simd_available()); Centred: gather_touching_centred.
 template <bool Centred>
 inline void gather_touching_in_form(bool wide, const World& w, const std::uint32_t* first, const std::uint32_t* second,
                                     const Vec3* springs, bool cap_filter, PairBatch& b) {
 #if SHEETFLOW_WIDE_SIMD
-  if (wide) return gather_touching_wide<Centred>(w, first, second, springs, cap_filter, b);
+  if (wide) return gather_touching_wide<Centred>(w, springs, cap_filter, b);
 #else
   (void)wide;
 #endif
