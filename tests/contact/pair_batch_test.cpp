@@ -256,7 +256,7 @@ std::vector<std::uint32_t> touching_pairs(const World& w, const NeighbourList& l
   std::vector<std::uint32_t> found;
   for (std::size_t p = 0; p < list.size();) {
     PairBatch b;
-    p = detail::fill_touching_in_form(wide, w, list.first().data(), list.second().data(), p, list.size(), b);
+    p = detail::fill_touching_in_form<false>(wide, w, list.first().data(), list.second().data(), p, list.size(), b);
     found.insert(found.end(), b.pair, b.pair + b.size);
   }
   return found;
@@ -313,7 +313,9 @@ TEST(PairBatch, TheWideGatherGivesTheRowsOfTheBuildsOwn) {
     for (std::size_t p = 0; p < list.size();) {
       // The wide test's batch, then the build's over the same listed pairs: the same touching pairs.
       PairBatch wide_found, own;
-      const std::size_t next = detail::fill_touching_wide(w, first, second, p, list.size(), wide_found);
+      const std::size_t next =
+          spheres ? detail::fill_touching_wide<true>(w, first, second, p, list.size(), wide_found)
+                  : detail::fill_touching_wide<false>(w, first, second, p, list.size(), wide_found);
       ASSERT_EQ(detail::fill_touching(w, first, second, p, next, own), next);
       ASSERT_EQ(own.size, wide_found.size);
       if (own.size > 0) {

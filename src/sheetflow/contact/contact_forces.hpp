@@ -107,7 +107,8 @@ void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const Conta
   };
   for (std::size_t p = pair_begin; p < pair_end;) {
     const std::size_t next =
-        fill_touching_in_form(wide, w, list.first().data(), list.second().data(), p, pair_end, b);
+        centred ? fill_touching_in_form<true>(wide, w, list.first().data(), list.second().data(), p, pair_end, b)
+                : fill_touching_in_form<false>(wide, w, list.first().data(), list.second().data(), p, pair_end, b);
     if (centred) {
       gather_touching_in_form<true>(wide, w, list.first().data(), list.second().data(), springs, false, b);
       batch_forces_in_form<Law, true>(wide, law, dt, b, springs);

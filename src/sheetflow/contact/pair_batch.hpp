@@ -181,10 +181,12 @@ using Vec3Lanes = double __attribute__((vector_size(32)));
 
 // Pass 1 (fill_touching) in the AVX-512 form: eight listed pairs at a time, their balls' centres by one masked load
 // each and shuffles, the test by the build's form's arithmetic on each lane (PeriodicImage and norm2 written out),
-// and the touching pairs' indices, balls, separations, radii and ball centres compressed into the batch's rows for
-// gather_touching_wide. A batch ends when fewer than eight rows are left (a contact's result does not depend on
-// where its batch starts or ends). The same touching pairs (PairBatch.TheWideTestFindsTheSamePairs).
-SHEETFLOW_AVX512_FORM inline std::size_t fill_touching_wide(const World& w, const std::uint32_t* first,
+// and the touching pairs' indices, balls, separations, radii and (unless Centred) ball centres compressed into the
+// batch's rows for gather_touching_wide<Centred>. A batch ends when fewer than eight rows are left (a contact's
+// result does not depend on where its batch starts or ends). The same touching pairs
+// (PairBatch.TheWideTestFindsTheSamePairs).
+template <bool Centred>
+SHEETFLOW_AVX512_FORM std::size_t fill_touching_wide(const World& w, const std::uint32_t* first,
                                                             const std::uint32_t* second, std::size_t p,
                                                             std::size_t end, PairBatch& b) {
   const PeriodicImage image = w.box.image();
@@ -223,8 +225,10 @@ SHEETFLOW_AVX512_FORM inline std::size_t fill_touching_wide(const World& w, cons
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.ball_j + n), _mm256_maskz_compress_epi32(keep, jv));
     store_kept(keep, dx, b.dx + n), store_kept(keep, dy, b.dy + n), store_kept(keep, dz, b.dz + n);
     store_kept(keep, r_i, b.ri + n), store_kept(keep, r_j, b.rj + n);
-    store_kept(keep, cix, b.cix + n), store_kept(keep, ciy, b.ciy + n), store_kept(keep, ciz, b.ciz + n);
-    store_kept(keep, cjx, b.cjx + n), store_kept(keep, cjy, b.cjy + n), store_kept(keep, cjz, b.cjz + n);
+    if constexpr (!Centred) {  // a bed of spheres needs no offsets from the centres
+      store_kept(keep, cix, b.cix + n), store_kept(keep, ciy, b.ciy + n), store_kept(keep, ciz, b.ciz + n);
+      store_kept(keep, cjx, b.cjx + n), store_kept(keep, cjy, b.cjy + n), store_kept(keep, cjz, b.cjz + n);
+    }
     n += static_cast<std::size_t>(__builtin_popcount(touching));
     p += m;
   }
@@ -246,8 +250,10 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const Vec3* spri
     const std::size_t z = b.size - 1;
     b.pair[k] = b.pair[z], b.ball_i[k] = b.ball_i[z], b.ball_j[k] = b.ball_j[z];
     b.dx[k] = b.dx[z], b.dy[k] = b.dy[z], b.dz[k] = b.dz[z], b.ri[k] = b.ri[z], b.rj[k] = b.rj[z];
-    b.cix[k] = b.cix[z], b.ciy[k] = b.ciy[z], b.ciz[k] = b.ciz[z];
-    b.cjx[k] = b.cjx[z], b.cjy[k] = b.cjy[z], b.cjz[k] = b.cjz[z];
+    if constexpr (!Centred) {
+      b.cix[k] = b.cix[z], b.ciy[k] = b.ciy[z], b.ciz[k] = b.ciz[z];
+      b.cjx[k] = b.cjx[z], b.cjy[k] = b.cjy[z], b.cjz[k] = b.cjz[z];
+    }
   }
   for (std::size_t k0 = 0; k0 < b.rows; k0 += 8) {
     for (std::size_t k = k0; k < k0 + 8; ++k) {
@@ -288,10 +294,12 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const Vec3* spri
 
 // Pass 1 in the form chosen for the processor (wide: wide_simd_available(), read once by the caller, who gathers in
 // the same form).
+// Centred: for gather_touching_in_form<true> (a bed of spheres).
+template <bool Centred>
 inline std::size_t fill_touching_in_form(bool wide, const World& w, const std::uint32_t* first,
                                          const std::uint32_t* second, std::size_t p, std::size_t end, PairBatch& b) {
 #if SHEETFLOW_WIDE_SIMD
-  if (wide) return fill_touching_wide(w, first, second, p, end, b);
+  if (wide) return fill_touching_wide<Centred>(w, first, second, p, end, b);
 #else
   (void)wide;
 #endif
