@@ -137,8 +137,8 @@ inline void gather_touching_centred(const World& w, const std::uint32_t* first, 
 }
 
 #if SHEETFLOW_WIDE_SIMD
-// Eight 3-vectors, those of rows k .. k + 7 (each with a fourth lane), stored as three rows of eight: halves
-// joined, x y z parted, the halves' components put together (vector shuffles instead of 24 scalar stores).
+// Eight 3-vectors (each with a fourth lane, unused) as three rows of eight: halves joined, x y z parted, the
+// halves' components put together (eleven shuffles, where the build's form moves each component on its own).
 using WideRow = double __attribute__((vector_size(64)));
 using Vec3Lanes = double __attribute__((vector_size(32)));
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void transpose(const Vec3Lanes (&v)[8],
@@ -202,7 +202,7 @@ SHEETFLOW_AVX512_FORM std::size_t fill_touching_wide(const World& w, const std::
     const __m256i iv = _mm256_maskz_loadu_epi32(lanes, first + p), jv = _mm256_maskz_loadu_epi32(lanes, second + p);
     alignas(32) std::uint32_t i[8], j[8];
     _mm256_store_si256(reinterpret_cast<__m256i*>(i), iv), _mm256_store_si256(reinterpret_cast<__m256i*>(j), jv);
-    WideRow cix, ciy, ciz, cjx, cjy, cjz, reach;
+    WideRow cix, ciy, ciz, cjx, cjy, cjz;
     load_transposed(pos, i, cix, ciy, ciz);
     load_transposed(pos, j, cjx, cjy, cjz);
     // PeriodicImage and norm2 written out on rows of eight (nearbyint: rounding in the current mode, quietly).
@@ -212,14 +212,14 @@ SHEETFLOW_AVX512_FORM std::size_t fill_touching_wide(const World& w, const std::
     dy -= ly * WideRow(_mm512_maskz_roundscale_pd(0xFF, dy * inv_ly, _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
     const WideRow r_i = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, iv, radius, 8);
     const WideRow r_j = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), lanes, jv, radius, 8);
-    reach = r_i + r_j;
+    const WideRow reach = r_i + r_j;
     const WideRow d2 = dx * dx + dy * dy + dz * dz;
     const unsigned touching = _mm512_mask_cmp_pd_mask(lanes, d2, reach * reach, _CMP_LT_OQ);
     const __m256i index =
         _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(p)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.pair + n),
                         _mm256_maskz_compress_epi32(static_cast<__mmask8>(touching), index));
-    // The touching pairs' balls, separations, radii and ball centres, for the gather.
+    // The touching pairs' balls, separations, radii and (for grains) ball centres, for the gather.
     const auto keep = static_cast<__mmask8>(touching);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.ball_i + n), _mm256_maskz_compress_epi32(keep, iv));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.ball_j + n), _mm256_maskz_compress_epi32(keep, jv));
@@ -293,8 +293,7 @@ SHEETFLOW_AVX512_FORM void gather_touching_wide(const World& w, const Vec3* spri
 #endif
 
 // Pass 1 in the form chosen for the processor (wide: wide_simd_available(), read once by the caller, who gathers in
-// the same form).
-// Centred: for gather_touching_in_form<true> (a bed of spheres).
+// the same form; Centred as the gather's: a bed of spheres).
 template <bool Centred>
 inline std::size_t fill_touching_in_form(bool wide, const World& w, const std::uint32_t* first,
                                          const std::uint32_t* second, std::size_t p, std::size_t end, PairBatch& b) {
