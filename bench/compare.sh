@@ -80,7 +80,9 @@ suffix_of() { [[ $1 -eq 1 ]] && echo "" || echo "_r$1"; }
 reversed() { local out=""; for w in $1; do out="$w $out"; done; echo "$out"; }
 
 cd "$work"
-rm -f "$work"/*_r[0-9]*.log "$work"/load_*_r[0-9]*.txt   # rounds of an earlier run
+# Every code's logs of an earlier run: the table then holds only what this run measured (with PROBLEMS or CODES
+# narrowed, the other rows are left out rather than read from old logs).
+rm -f "$work"/{sheetflow,sheetflow_2threads,lammps,liggghts}_{spheres,composites}*.log "$work"/load_*.txt
 for r in $(seq 1 "$rounds"); do
   order="$codes"
   [[ $((r % 2)) -eq 0 ]] && order="$(reversed "$codes")"
