@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -105,18 +106,17 @@ void accumulate_pairs(World& w, NeighbourList& list, const Law& law, const Conta
       if constexpr (Rolling) rolling[settled] = Vec3{};
     }
   };
+  const std::uint32_t* first = list.first().data();
+  const std::uint32_t* second = list.second().data();
+  // One batch from pair p on, its three passes in one form; returns the next pair to test.
+  const auto next_batch = [&]<bool Centred>(std::size_t p, std::bool_constant<Centred>) {
+    const std::size_t next = fill_touching_in_form<Centred>(wide, w, first, second, p, pair_end, b);
+    gather_touching_in_form<Centred>(wide, w, first, second, springs, !Centred && opt.hidden_cap_filter, b);
+    batch_forces_in_form<Law, Centred>(wide, law, dt, b, springs);
+    return next;
+  };
   for (std::size_t p = pair_begin; p < pair_end;) {
-    const std::size_t next =
-        centred ? fill_touching_in_form<true>(wide, w, list.first().data(), list.second().data(), p, pair_end, b)
-                : fill_touching_in_form<false>(wide, w, list.first().data(), list.second().data(), p, pair_end, b);
-    if (centred) {
-      gather_touching_in_form<true>(wide, w, list.first().data(), list.second().data(), springs, false, b);
-      batch_forces_in_form<Law, true>(wide, law, dt, b, springs);
-    } else {
-      gather_touching_in_form<false>(wide, w, list.first().data(), list.second().data(), springs,
-                                     opt.hidden_cap_filter, b);
-      batch_forces_in_form<Law, false>(wide, law, dt, b, springs);
-    }
+    const std::size_t next = centred ? next_batch(p, std::true_type{}) : next_batch(p, std::false_type{});
     for (std::size_t k = 0; k < b.size; ++k) {
       clear_apart(b.pair[k]);
       ++settled;
