@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "sheetflow/math/vec3.hpp"
+#include "sheetflow/parallel/wide_rows.hpp"
 #include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world.hpp"
 
@@ -137,24 +138,10 @@ inline void gather_touching_centred(const World& w, const std::uint32_t* first, 
 }
 
 #if SHEETFLOW_WIDE_SIMD
-// Eight 3-vectors (each with a fourth lane, unused) as three rows of eight: halves joined, x y z parted, the
-// halves' components put together (eleven shuffles, where the build's form moves each component on its own).
-using WideRow = double __attribute__((vector_size(64)));
-using Vec3Lanes = double __attribute__((vector_size(32)));
-[[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void transpose(const Vec3Lanes (&v)[8],
-                                                                                       WideRow& x, WideRow& y,
-                                                                                       WideRow& z) {
-  const WideRow a = __builtin_shufflevector(v[0], v[1], 0, 1, 2, 3, 4, 5, 6, 7);  // x0 y0 z0 . x1 y1 z1 .
-  const WideRow b = __builtin_shufflevector(v[2], v[3], 0, 1, 2, 3, 4, 5, 6, 7);
-  const WideRow c = __builtin_shufflevector(v[4], v[5], 0, 1, 2, 3, 4, 5, 6, 7);
-  const WideRow d = __builtin_shufflevector(v[6], v[7], 0, 1, 2, 3, 4, 5, 6, 7);
-  const WideRow xy03 = __builtin_shufflevector(a, b, 0, 4, 8, 12, 1, 5, 9, 13);  // x0 x1 x2 x3 y0 y1 y2 y3
-  const WideRow xy47 = __builtin_shufflevector(c, d, 0, 4, 8, 12, 1, 5, 9, 13);
-  const Vec3Lanes z03 = __builtin_shufflevector(a, b, 2, 6, 10, 14), z47 = __builtin_shufflevector(c, d, 2, 6, 10, 14);
-  x = __builtin_shufflevector(xy03, xy47, 0, 1, 2, 3, 8, 9, 10, 11);
-  y = __builtin_shufflevector(xy03, xy47, 4, 5, 6, 7, 12, 13, 14, 15);
-  z = __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 4, 5, 6, 7);
-}
+// The rows of parallel/wide_rows.hpp.
+using WideRow = wide::Row;
+using wide::transpose;
+using wide::Vec3Lanes;
 
 // at[index[0 .. 7]] as three rows of eight.
 [[gnu::target("avx512f,avx512dq,avx512vl"), gnu::always_inline]] inline void load_transposed(

@@ -1,10 +1,13 @@
 // Velocity Verlet + NO_SQUISH free-rotor splitting (SPEC §2).
 #include "sheetflow/dynamics/rigid_body_integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <type_traits>
 
 #include "sheetflow/parallel/thread_part.hpp"
+#include "sheetflow/parallel/wide_rows.hpp"
 #include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
@@ -29,7 +32,44 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 
 }  // namespace
 
+#if SHEETFLOW_WIDE_SIMD
+// The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
+// with I1 = I2 and, where omega is refreshed, spheres (a top's omega needs its axis): kick_body's operations on
+// each lane. Returns false, having changed nothing, otherwise.
+SHEETFLOW_WIDE_HELPER bool kick_eight(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
+  using namespace wide;
+  const Row inv_mass = load_row(&b.inv_mass[k]);
+  const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
+  Row ix, iy, iz;
+  unpack(inv_i, ix, iy, iz);
+  unsigned kicked = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ);
+  if (refresh_angular_velocity) kicked &= _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ);
+  if (kicked != 0xFFu) return false;
+  store_packed(&b.velocity[k], load_packed(&b.velocity[k]) + load_packed(&b.force[k]) * spread(inv_mass * h));
+  const Packed3 L = load_packed(&b.angular_momentum[k]) + load_packed(&b.torque[k]) * h;
+  store_packed(&b.angular_momentum[k], L);
+  if (refresh_angular_velocity) store_packed(&b.angular_velocity[k], spread(ix) * L);  // top_angular_velocity
+  return true;
+}
+
+// kick_range in the AVX-512 form: eight bodies at a time where kick_eight takes them, the others one by one.
+SHEETFLOW_AVX512_FORM void kick_range_wide(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin,
+                                           std::size_t end) {
+  for (std::size_t k = begin; k < end;) {
+    if (k + 8 <= end && kick_eight(b, h, refresh_angular_velocity, k)) {
+      k += 8;
+      continue;
+    }
+    for (const std::size_t stop = std::min(end, k + 8); k < stop; ++k)
+      if (b.inv_mass[k] != 0.0) kick_body(b, k, h, refresh_angular_velocity);
+  }
+}
+#endif
+
 void kick_range(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end) {
+#if SHEETFLOW_WIDE_SIMD
+  if (wide_simd_available()) return kick_range_wide(b, h, refresh_angular_velocity, begin, end);
+#endif
   for (std::size_t k = begin; k < end; ++k) {
     if (b.inv_mass[k] == 0.0) continue;
     kick_body(b, k, h, refresh_angular_velocity);
@@ -272,6 +312,65 @@ void turn_tops_in_form(bool wide, TopRows& r, double dt) {
   turn_tops<Isotropic>(r, dt);
 }
 
+#if SHEETFLOW_WIDE_SIMD
+// The drift of bodies [k, k + 8) before their turn, on their packed 3-vectors (parallel/wide_rows.hpp), if all
+// eight are mobile spheres (I1 = I2 = I3, one ball) that stay inside the box's periodic sides (no wrap): the
+// sphere branch of drift_range on each lane, with the eight queued for their turn in rows n .. n + 7 of `rows`
+// (room for them is the caller's). Returns false, having changed nothing, otherwise.
+SHEETFLOW_AVX512_FORM bool drift_eight_spheres_wide(World& w, double dt, std::size_t k, TopRows& rows) {
+  using namespace wide;
+  auto& b = w.bodies;
+  const Row inv_mass = load_row(&b.inv_mass[k]);
+  const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
+  Row ix, iy, iz;
+  unpack(inv_i, ix, iy, iz);
+  const __m256i one_ball = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.ball_count[k]));
+  unsigned sphere = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ) &
+                    _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(one_ball, _mm256_set1_epi32(1));
+  if (sphere != 0xFFu) return false;
+  const Packed3 x = load_packed(&b.position[k]) + load_packed(&b.velocity[k]) * dt;
+  Row px, py, pz;
+  unpack(x, px, py, pz);
+  const Box& box = w.box;  // Box::wrap's common case, lane by lane
+  const unsigned inside = _mm512_cmp_pd_mask(px, Row{} + box.lo.x, _CMP_GE_OQ) &
+                          _mm512_cmp_pd_mask(px, Row{} + box.hi.x, _CMP_LT_OQ) &
+                          _mm512_cmp_pd_mask(py, Row{} + box.lo.y, _CMP_GE_OQ) &
+                          _mm512_cmp_pd_mask(py, Row{} + box.hi.y, _CMP_LT_OQ);
+  if (inside != 0xFFu) return false;
+  store_packed(&b.position[k], x);
+  const std::uint32_t* first = &b.first_ball[k];
+  const __m256i balls = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first));
+  const __m256i in_order = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first[0])),
+                                            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  if (_mm256_cmpeq_epi32_mask(balls, in_order) == 0xFFu) {
+    store_packed(&w.balls.position[first[0]], x);
+  } else {
+    for (std::size_t l = 0; l < 8; ++l) w.balls.position[first[l]] = b.position[k + l];
+  }
+  const Packed3 L = load_packed(&b.angular_momentum[k]);
+  store_packed(&b.angular_velocity[k], spread(ix) * L);  // omega = L / I, known before the turn
+  const std::size_t n = rows.size;
+  for (std::size_t l = 0; l < 8; ++l) rows.body[n + l] = static_cast<std::uint32_t>(k + l);
+  Row qw, qx, qy, qz, lx, ly, lz;
+  load_quats(&b.orientation[k], qw, qx, qy, qz);
+  unpack(L, lx, ly, lz);
+  store_row(rows.qw + n, qw), store_row(rows.qx + n, qx), store_row(rows.qy + n, qy), store_row(rows.qz + n, qz);
+  store_row(rows.lx + n, lx), store_row(rows.ly + n, ly), store_row(rows.lz + n, lz);
+  store_row(rows.ia + n, ix), store_row(rows.ic + n, iz);
+  rows.size = n + 8;
+  return true;
+}
+
+// The turned orientations and axes of rows k .. k + 7 of spheres, into bodies body[k] .. body[k] + 7 (consecutive).
+SHEETFLOW_AVX512_FORM void store_eight_sphere_turns_wide(const TopRows& rows, std::size_t k, Bodies& b) {
+  using namespace wide;
+  const std::uint32_t i = rows.body[k];
+  store_quats(&b.orientation[i], load_row(rows.qw + k), load_row(rows.qx + k), load_row(rows.qy + k),
+              load_row(rows.qz + k));
+  store_packed(&b.axis[i], pack(load_row(rows.ax + k), load_row(rows.ay + k), load_row(rows.az + k)));
+}
+#endif
+
 }  // namespace
 
 // Positions are drifted at once; symmetric tops are turned a batch at a time (turn_tops), spheres in batches of
@@ -305,6 +404,15 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     turn_tops_in_form<decltype(isotropic)::value>(wide, rows, dt);
     for (std::size_t k = 0; k < rows.size; ++k) {
       const std::uint32_t i = rows.body[k];
+#if SHEETFLOW_WIDE_SIMD
+      // Eight consecutive spheres, all turned by the series: stored at once.
+      if (decltype(isotropic)::value && wide && k + 8 <= rows.size && rows.body[k + 7] == i + 7 &&
+          std::all_of(rows.small + k, rows.small + k + 8, [](double s) { return s != 0.0; })) {
+        store_eight_sphere_turns_wide(rows, k, b);
+        k += 7;
+        continue;
+      }
+#endif
       if (rows.small[k] == 0.0) {
         turn_again(i);
         continue;
@@ -328,7 +436,19 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     rows.ia[k] = inv_i.x, rows.ic[k] = inv_i.z;
     return rows.size == TopRows::kCapacity;
   };
+  std::size_t next_eight = begin;  // where eight spheres at once are tried next (in steps of eight)
   for (std::size_t i = begin; i < end; ++i) {
+#if SHEETFLOW_WIDE_SIMD
+    if (wide && i == next_eight && i + 8 <= end) {
+      if (spheres.size + 8 > TopRows::kCapacity) flush(spheres, std::true_type{});
+      next_eight = i + 8;
+      if (drift_eight_spheres_wide(w, dt, i, spheres)) {
+        if (spheres.size == TopRows::kCapacity) flush(spheres, std::true_type{});  // as queue() would
+        i += 7;
+        continue;
+      }
+    }
+#endif
     if (b.inv_mass[i] == 0.0) continue;
     const Vec3 x = b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
