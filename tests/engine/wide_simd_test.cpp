@@ -25,13 +25,14 @@ struct Setting {
   int threads;
   bool wet;
   double rolling_friction;
-  bool spheres = false;
+  testing::Crowd crowd = testing::Crowd::mixed;
 };
 
 std::string describe(const Setting& c) {
   return std::string(c.hertz ? "Hertz-Mindlin" : "linear") + ", " + std::to_string(c.threads) + " thread(s)" +
          (c.wet ? ", wet" : ", dry") + (c.rolling_friction > 0.0 ? ", rolling resistance" : "") +
-         (c.spheres ? ", spheres" : "");
+         (c.crowd == testing::Crowd::spheres_only ? ", spheres" : "") +
+         (c.crowd == testing::Crowd::grains_only ? ", grains only" : "");
 }
 
 struct WideRun {
@@ -39,8 +40,9 @@ struct WideRun {
   std::uint64_t most_contacts = 0;  // the largest contact count at the end of any 100 steps
 };
 
-// 150 spheres and beach-sand grains (or only spheres) crowded on a floor (testing::crowded_grains), 6000 steps,
-// with the AVX-512 forms on or off.
+// 150 spheres and beach-sand grains (or only spheres, or only grains: runs of eight alike, which the integrator's
+// AVX-512 form takes at once) crowded on a floor (testing::crowded_grains), 6000 steps, with the AVX-512 forms on
+// or off.
 WideRun run(const Setting& c, bool wide) {
   use_wide_simd(wide);
   ContactLaw law = LinearSpringDashpot{[&] {
@@ -54,7 +56,7 @@ WideRun run(const Setting& c, bool wide) {
   o.threads = c.threads;
   std::optional<FluidCoupling> fluid;
   if (c.wet) fluid.emplace(FluidColumn(FluidColumnSettings{}), FreeStream::sine(2.0, 0.02), CouplingSettings{});
-  WideRun r{Simulation(testing::crowded_grains(r1, 5, c.spheres), law, o, std::move(fluid))};
+  WideRun r{Simulation(testing::crowded_grains(r1, 5, c.crowd), law, o, std::move(fluid))};
   for (int done = 0; done < 6000; done += 100) {
     r.sim.run_steps(100);
     r.most_contacts = std::max<std::uint64_t>(r.most_contacts, r.sim.contact_stats().contacts);
@@ -75,14 +77,17 @@ class WideSimd : public ::testing::Test {
 TEST_F(WideSimd, TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn) {
   for (const Setting c : {Setting{false, 1, false, 0.0}, Setting{true, 1, false, 0.0}, Setting{false, 2, false, 0.0},
                           Setting{false, 1, true, 0.0}, Setting{false, 2, false, 0.1},
-                          Setting{false, 1, false, 0.0, true}, Setting{false, 2, false, 0.1, true}}) {
+                          Setting{false, 1, false, 0.0, testing::Crowd::spheres_only},
+                          Setting{false, 2, false, 0.1, testing::Crowd::spheres_only},
+                          Setting{false, 1, false, 0.0, testing::Crowd::grains_only},
+                          Setting{false, 2, true, 0.0, testing::Crowd::grains_only}}) {
     const WideRun ro = run(c, false), rw = run(c, true);
     const Simulation &own = ro.sim, &wide = rw.sim;
     const World &a = own.world(), &b = wide.world();
     const std::string what = describe(c);
     ASSERT_GT(ro.most_contacts, 50u) << "the grains touch, " << what;
     ASSERT_GT(own.neighbours().rebuild_count(), 1u) << "the list was rebuilt during the run, " << what;
-    ASSERT_EQ(own.neighbours().centred_balls(), c.spheres) << what;
+    ASSERT_EQ(own.neighbours().centred_balls(), c.crowd == testing::Crowd::spheres_only) << what;
     EXPECT_EQ(own.contact_stats().contacts, wide.contact_stats().contacts) << what;
     EXPECT_EQ(own.contact_stats().hidden_dropped, wide.contact_stats().hidden_dropped) << what;
     EXPECT_EQ(own.contact_stats().force_from_fixed, wide.contact_stats().force_from_fixed) << what;
@@ -93,7 +98,10 @@ TEST_F(WideSimd, TheAvx512FormsOfTheStepGiveTheBitsOfTheBuildsOwn) {
       EXPECT_EQ(a.bodies.angular_momentum[i], b.bodies.angular_momentum[i]) << "body " << i << ", " << what;
       EXPECT_EQ(a.bodies.angular_velocity[i], b.bodies.angular_velocity[i]) << "body " << i << ", " << what;
       EXPECT_EQ(a.bodies.force[i], b.bodies.force[i]) << "body " << i << ", " << what;
+      EXPECT_EQ(a.bodies.axis[i], b.bodies.axis[i]) << "body " << i << ", " << what;
     }
+    for (std::size_t k = 0; k < a.balls.size(); ++k)
+      EXPECT_EQ(a.balls.position[k], b.balls.position[k]) << "ball " << k << ", " << what;
     const auto& sa = own.neighbours().springs();
     const auto& sb = wide.neighbours().springs();
     ASSERT_EQ(sa.size(), sb.size()) << what;

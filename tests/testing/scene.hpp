@@ -90,8 +90,11 @@ inline World tumbling_grains(double r1) {
 
 // 150 spheres and beach-sand grains dropped at random into a small periodic box on a floor, overlapping one
 // another and the floor, moving and spinning: every kind of contact at once, and pairs between any two parts.
-// spheres_only: spheres of radius r1 in place of the grains (two sizes of sphere).
-inline World crowded_grains(double r1, std::uint64_t seed, bool spheres_only = false) {
+// Which bodies: every third a sphere of radius 0.8 r1 and the rest beach-sand grains (mixed); the same with
+// spheres of radius r1 in place of the grains (two sizes of sphere); or beach-sand grains only.
+enum class Crowd { mixed, spheres_only, grains_only };
+
+inline World crowded_grains(double r1, std::uint64_t seed, Crowd crowd) {
   World w = empty_world({0.0, 0.0, 0.0}, {12.0 * r1, 12.0 * r1, 40.0 * r1}, {0.0, 0.0, -9.81});
   w.walls.push_back(Wall{{0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}});
   std::mt19937_64 rng(seed);
@@ -103,11 +106,15 @@ inline World crowded_grains(double r1, std::uint64_t seed, bool spheres_only = f
     init.velocity = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};                          // m/s
     init.angular_velocity = {400.0 * u(rng) - 200, 400.0 * u(rng) - 200, 400.0 * u(rng) - 200};  // rad/s
     init.frozen = k % 25 == 0;  // a few fixed grains: pairs with one infinite mass
-    const CompositeShape grain = spheres_only ? CompositeShape::sphere(r1) : beach_sand(r1);
-    add_body(w, k % 3 == 0 ? CompositeShape::sphere(0.8 * r1) : grain, 2650.0, init);
+    const CompositeShape grain = crowd == Crowd::spheres_only ? CompositeShape::sphere(r1) : beach_sand(r1);
+    add_body(w, k % 3 == 0 && crowd != Crowd::grains_only ? CompositeShape::sphere(0.8 * r1) : grain, 2650.0, init);
   }
   update_derived_state(w);
   return w;
+}
+
+inline World crowded_grains(double r1, std::uint64_t seed, bool spheres_only = false) {
+  return crowded_grains(r1, seed, spheres_only ? Crowd::spheres_only : Crowd::mixed);
 }
 
 }  // namespace sheetflow::testing

@@ -34,21 +34,32 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 
 #if SHEETFLOW_WIDE_SIMD
 // The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
-// with I1 = I2 and, where omega is refreshed, spheres (a top's omega needs its axis): kick_body's operations on
-// each lane. Returns false, having changed nothing, otherwise.
+// with I1 = I2: kick_body's operations on each lane. Returns false, having changed nothing, otherwise.
 SHEETFLOW_WIDE_HELPER bool kick_eight(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
   using namespace wide;
   const Row inv_mass = load_row(&b.inv_mass[k]);
   const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
   Row ix, iy, iz;
   unpack(inv_i, ix, iy, iz);
-  unsigned kicked = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ);
-  if (refresh_angular_velocity) kicked &= _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ);
-  if (kicked != 0xFFu) return false;
+  if ((_mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ)) != 0xFFu)
+    return false;
   store_packed(&b.velocity[k], load_packed(&b.velocity[k]) + load_packed(&b.force[k]) * spread(inv_mass * h));
   const Packed3 L = load_packed(&b.angular_momentum[k]) + load_packed(&b.torque[k]) * h;
   store_packed(&b.angular_momentum[k], L);
-  if (refresh_angular_velocity) store_packed(&b.angular_velocity[k], spread(ix) * L);  // top_angular_velocity
+  if (!refresh_angular_velocity) return true;
+  // top_angular_velocity on each lane: L / I1 for a sphere, else L / I1 + L3 (1/I3 - 1/I1) axis.
+  const auto sphere = static_cast<__mmask8>(_mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ));
+  if (sphere == 0xFFu) {
+    store_packed(&b.angular_velocity[k], spread(ix) * L);
+    return true;
+  }
+  Row lx, ly, lz, ax, ay, az;
+  unpack(L, lx, ly, lz);
+  unpack(load_packed(&b.axis[k]), ax, ay, az);
+  const Row spin = (iz - ix) * (lx * ax + ly * ay + lz * az);
+  const Row wx = ix * lx + spin * ax, wy = ix * ly + spin * ay, wz = ix * lz + spin * az;
+  store_packed(&b.angular_velocity[k], pack(_mm512_mask_mov_pd(wx, sphere, ix * lx), _mm512_mask_mov_pd(wy, sphere, ix * ly),
+                                            _mm512_mask_mov_pd(wz, sphere, ix * lz)));
   return true;
 }
 
@@ -314,20 +325,23 @@ void turn_tops_in_form(bool wide, TopRows& r, double dt) {
 
 #if SHEETFLOW_WIDE_SIMD
 // The drift of bodies [k, k + 8) before their turn, on their packed 3-vectors (parallel/wide_rows.hpp), if all
-// eight are mobile spheres (I1 = I2 = I3, one ball) that stay inside the box's periodic sides (no wrap): the
-// sphere branch of drift_range on each lane, with the eight queued for their turn in rows n .. n + 7 of `rows`
-// (room for them is the caller's). Returns false, having changed nothing, otherwise.
-SHEETFLOW_AVX512_FORM bool drift_eight_spheres_wide(World& w, double dt, std::size_t k, TopRows& rows) {
+// eight are mobile spheres (I1 = I2 = I3, one ball) or all eight mobile symmetric tops, and all stay inside the
+// box's periodic sides (no wrap): drift_range's branch for them on each lane, the eight queued for their turn in
+// rows n .. n + 7 of `spheres` or `tops` (room for them is the caller's). Returns false, having changed nothing,
+// otherwise.
+SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double dt, std::size_t k, TopRows& spheres, TopRows& tops) {
   using namespace wide;
   auto& b = w.bodies;
   const Row inv_mass = load_row(&b.inv_mass[k]);
   const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
   Row ix, iy, iz;
   unpack(inv_i, ix, iy, iz);
-  const __m256i one_ball = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.ball_count[k]));
-  unsigned sphere = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ) &
-                    _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(one_ball, _mm256_set1_epi32(1));
-  if (sphere != 0xFFu) return false;
+  const __m256i ball_count = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.ball_count[k]));
+  if ((_mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ)) != 0xFFu)
+    return false;
+  const unsigned sphere =
+      _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(ball_count, _mm256_set1_epi32(1));
+  if (sphere != 0u && sphere != 0xFFu) return false;
   const Packed3 x = load_packed(&b.position[k]) + load_packed(&b.velocity[k]) * dt;
   Row px, py, pz;
   unpack(x, px, py, pz);
@@ -338,17 +352,21 @@ SHEETFLOW_AVX512_FORM bool drift_eight_spheres_wide(World& w, double dt, std::si
                           _mm512_cmp_pd_mask(py, Row{} + box.hi.y, _CMP_LT_OQ);
   if (inside != 0xFFu) return false;
   store_packed(&b.position[k], x);
-  const std::uint32_t* first = &b.first_ball[k];
-  const __m256i balls = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first));
-  const __m256i in_order = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first[0])),
-                                            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-  if (_mm256_cmpeq_epi32_mask(balls, in_order) == 0xFFu) {
-    store_packed(&w.balls.position[first[0]], x);
-  } else {
-    for (std::size_t l = 0; l < 8; ++l) w.balls.position[first[l]] = b.position[k + l];
-  }
   const Packed3 L = load_packed(&b.angular_momentum[k]);
-  store_packed(&b.angular_velocity[k], spread(ix) * L);  // omega = L / I, known before the turn
+  if (sphere != 0u) {
+    // A sphere's one ball sits at its CM, and omega = L / I is known before the turn.
+    const std::uint32_t* first = &b.first_ball[k];
+    const __m256i balls = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first));
+    const __m256i in_order = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first[0])),
+                                              _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    if (_mm256_cmpeq_epi32_mask(balls, in_order) == 0xFFu) {
+      store_packed(&w.balls.position[first[0]], x);
+    } else {
+      for (std::size_t l = 0; l < 8; ++l) w.balls.position[first[l]] = b.position[k + l];
+    }
+    store_packed(&b.angular_velocity[k], spread(ix) * L);
+  }
+  TopRows& rows = sphere != 0u ? spheres : tops;
   const std::size_t n = rows.size;
   for (std::size_t l = 0; l < 8; ++l) rows.body[n + l] = static_cast<std::uint32_t>(k + l);
   Row qw, qx, qy, qz, lx, ly, lz;
@@ -361,13 +379,64 @@ SHEETFLOW_AVX512_FORM bool drift_eight_spheres_wide(World& w, double dt, std::si
   return true;
 }
 
-// The turned orientations and axes of rows k .. k + 7 of spheres, into bodies body[k] .. body[k] + 7 (consecutive).
-SHEETFLOW_AVX512_FORM void store_eight_sphere_turns_wide(const TopRows& rows, std::size_t k, Bodies& b) {
+// The balls of eight consecutive tops [i, i + 8) with two balls each on their axis (offsets (0, 0, o_z)), in
+// order from ball first_ball[i], at x + o_z axis (place_balls on each lane). Returns false, having changed
+// nothing, for any other arrangement.
+SHEETFLOW_WIDE_HELPER bool place_eight_ball_pairs(World& w, std::size_t i, wide::Row ax, wide::Row ay, wide::Row az) {
   using namespace wide;
+  const auto& b = w.bodies;
+  const std::uint32_t* first = &b.first_ball[i];
+  const __m256i two = _mm256_set1_epi32(2);
+  const __m256i in_order = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first[0])),
+                                            _mm256_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14));
+  if ((_mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.ball_count[i])), two) &
+       _mm256_cmpeq_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(first)), in_order)) != 0xFFu)
+    return false;
+  Row ox0, oy0, oz0, ox1, oy1, oz1;  // balls 0-7 and 8-15 of the sixteen
+  unpack(load_packed(&w.balls.offset[first[0]]), ox0, oy0, oz0);
+  unpack(load_packed(&w.balls.offset[first[0] + 8]), ox1, oy1, oz1);
+  const Row zero{};
+  if ((_mm512_cmp_pd_mask(ox0, zero, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(oy0, zero, _CMP_EQ_OQ) &
+       _mm512_cmp_pd_mask(ox1, zero, _CMP_EQ_OQ) & _mm512_cmp_pd_mask(oy1, zero, _CMP_EQ_OQ)) != 0xFFu)
+    return false;
+  const Row oz_a = __builtin_shufflevector(oz0, oz1, 0, 2, 4, 6, 8, 10, 12, 14);  // each body's first ball
+  const Row oz_b = __builtin_shufflevector(oz0, oz1, 1, 3, 5, 7, 9, 11, 13, 15);
+  Row px, py, pz;
+  unpack(load_packed(&b.position[i]), px, py, pz);
+  // place_balls chooses o_z axis or a rotation of the offset, so its product is not fused with the add.
+  const Row xa = px + unfused_product(oz_a, ax), ya = py + unfused_product(oz_a, ay), za = pz + unfused_product(oz_a, az);
+  const Row xb = px + unfused_product(oz_b, ax), yb = py + unfused_product(oz_b, ay), zb = pz + unfused_product(oz_b, az);
+  store_packed(&w.balls.position[first[0]],
+               pack(__builtin_shufflevector(xa, xb, 0, 8, 1, 9, 2, 10, 3, 11),
+                    __builtin_shufflevector(ya, yb, 0, 8, 1, 9, 2, 10, 3, 11),
+                    __builtin_shufflevector(za, zb, 0, 8, 1, 9, 2, 10, 3, 11)));
+  store_packed(&w.balls.position[first[0] + 8],
+               pack(__builtin_shufflevector(xa, xb, 4, 12, 5, 13, 6, 14, 7, 15),
+                    __builtin_shufflevector(ya, yb, 4, 12, 5, 13, 6, 14, 7, 15),
+                    __builtin_shufflevector(za, zb, 4, 12, 5, 13, 6, 14, 7, 15)));
+  return true;
+}
+
+// What the turn of rows k .. k + 7 gives, into bodies body[k] .. body[k] + 7 (consecutive): q and the axis, and for
+// tops (not Isotropic) omega and the balls.
+template <bool Isotropic>
+SHEETFLOW_AVX512_FORM void store_eight_turns_wide(const TopRows& rows, std::size_t k, World& w) {
+  using namespace wide;
+  auto& b = w.bodies;
   const std::uint32_t i = rows.body[k];
   store_quats(&b.orientation[i], load_row(rows.qw + k), load_row(rows.qx + k), load_row(rows.qy + k),
               load_row(rows.qz + k));
-  store_packed(&b.axis[i], pack(load_row(rows.ax + k), load_row(rows.ay + k), load_row(rows.az + k)));
+  const Row ax = load_row(rows.ax + k), ay = load_row(rows.ay + k), az = load_row(rows.az + k);
+  store_packed(&b.axis[i], pack(ax, ay, az));
+  if constexpr (!Isotropic) {
+    store_packed(&b.angular_velocity[i], pack(load_row(rows.wx + k), load_row(rows.wy + k), load_row(rows.wz + k)));
+    if (place_eight_ball_pairs(w, i, ax, ay, az)) return;
+    for (std::size_t l = 0; l < 8; ++l) {
+      const std::size_t r = k + l;
+      place_balls(w, i + l, b.position[i + l], Quat{rows.qw[r], rows.qx[r], rows.qy[r], rows.qz[r]},
+                  Vec3{rows.ax[r], rows.ay[r], rows.az[r]});
+    }
+  }
 }
 #endif
 
@@ -405,10 +474,10 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     for (std::size_t k = 0; k < rows.size; ++k) {
       const std::uint32_t i = rows.body[k];
 #if SHEETFLOW_WIDE_SIMD
-      // Eight consecutive spheres, all turned by the series: stored at once.
-      if (decltype(isotropic)::value && wide && k + 8 <= rows.size && rows.body[k + 7] == i + 7 &&
+      // Eight consecutive bodies, all turned by the series: stored at once.
+      if (wide && k + 8 <= rows.size && rows.body[k + 7] == i + 7 &&
           std::all_of(rows.small + k, rows.small + k + 8, [](double s) { return s != 0.0; })) {
-        store_eight_sphere_turns_wide(rows, k, b);
+        store_eight_turns_wide<decltype(isotropic)::value>(rows, k, w);
         k += 7;
         continue;
       }
@@ -436,14 +505,16 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     rows.ia[k] = inv_i.x, rows.ic[k] = inv_i.z;
     return rows.size == TopRows::kCapacity;
   };
-  std::size_t next_eight = begin;  // where eight spheres at once are tried next (in steps of eight)
+  std::size_t next_eight = begin;  // where eight bodies at once are tried next (in steps of eight)
   for (std::size_t i = begin; i < end; ++i) {
 #if SHEETFLOW_WIDE_SIMD
     if (wide && i == next_eight && i + 8 <= end) {
       if (spheres.size + 8 > TopRows::kCapacity) flush(spheres, std::true_type{});
+      if (tops.size + 8 > TopRows::kCapacity) flush(tops, std::false_type{});
       next_eight = i + 8;
-      if (drift_eight_spheres_wide(w, dt, i, spheres)) {
+      if (drift_eight_wide(w, dt, i, spheres, tops)) {
         if (spheres.size == TopRows::kCapacity) flush(spheres, std::true_type{});  // as queue() would
+        if (tops.size == TopRows::kCapacity) flush(tops, std::false_type{});
         i += 7;
         continue;
       }

@@ -45,6 +45,12 @@ SHEETFLOW_WIDE_HELPER Row load_row(const double* at) {
 
 SHEETFLOW_WIDE_HELPER void store_row(double* at, Row v) { std::memcpy(at, &v, sizeof v); }
 
+// a * b, rounded on its own: never fused with an add that follows (a multiply-add), where the scalar form's
+// product is kept apart (by a select between it and another value, say).
+SHEETFLOW_WIDE_HELPER Row unfused_product(Row a, Row b) {
+  return _mm512_maskz_mul_round_pd(0xFF, a, b, _MM_FROUND_CUR_DIRECTION);
+}
+
 // Eight consecutive 3-vectors as they lie in memory: three rows of x y z x y z x y | z x y z ... .
 struct Packed3 {
   Row r[3];
