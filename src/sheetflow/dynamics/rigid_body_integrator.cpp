@@ -58,8 +58,9 @@ SHEETFLOW_WIDE_HELPER bool kick_eight(Bodies& b, double h, bool refresh_angular_
   unpack(load_packed(&b.axis[k]), ax, ay, az);
   const Row spin = (iz - ix) * (lx * ax + ly * ay + lz * az);
   const Row wx = ix * lx + spin * ax, wy = ix * ly + spin * ay, wz = ix * lz + spin * az;
-  store_packed(&b.angular_velocity[k], pack(_mm512_mask_mov_pd(wx, sphere, ix * lx), _mm512_mask_mov_pd(wy, sphere, ix * ly),
-                                            _mm512_mask_mov_pd(wz, sphere, ix * lz)));
+  store_packed(&b.angular_velocity[k],
+               pack(_mm512_mask_mov_pd(wx, sphere, ix * lx), _mm512_mask_mov_pd(wy, sphere, ix * ly),
+                    _mm512_mask_mov_pd(wz, sphere, ix * lz)));
   return true;
 }
 
@@ -326,10 +327,12 @@ void turn_tops_in_form(bool wide, TopRows& r, double dt) {
 #if SHEETFLOW_WIDE_SIMD
 // The drift of bodies [k, k + 8) before their turn, on their packed 3-vectors (parallel/wide_rows.hpp), if all
 // eight are mobile spheres (I1 = I2 = I3, one ball) or all eight mobile symmetric tops, and all stay inside the
-// box's periodic sides (no wrap): drift_range's branch for them on each lane, the eight queued for their turn in
-// rows n .. n + 7 of `spheres` or `tops` (room for them is the caller's). Returns false, having changed nothing,
-// otherwise.
-SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double dt, std::size_t k, TopRows& spheres, TopRows& tops) {
+// box's periodic sides (no wrap): drift_part's branch for them on each lane (Kick: after the half kick by h), the
+// eight queued for their turn in rows n .. n + 7 of `spheres` or `tops` (room for them is the caller's). Returns
+// false, having changed nothing, otherwise.
+template <bool Kick>
+SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double h, double dt, std::size_t k, TopRows& spheres,
+                                            TopRows& tops) {
   using namespace wide;
   auto& b = w.bodies;
   const Row inv_mass = load_row(&b.inv_mass[k]);
@@ -342,7 +345,14 @@ SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double dt, std::size_t k, 
   const unsigned sphere =
       _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(ball_count, _mm256_set1_epi32(1));
   if (sphere != 0u && sphere != 0xFFu) return false;
-  const Packed3 x = load_packed(&b.position[k]) + load_packed(&b.velocity[k]) * dt;
+  Packed3 v = load_packed(&b.velocity[k]), L = load_packed(&b.angular_momentum[k]);
+  if constexpr (Kick) {  // kick_eight's operations
+    v = v + load_packed(&b.force[k]) * spread(inv_mass * h);
+    L = L + load_packed(&b.torque[k]) * h;
+  } else {
+    (void)h;
+  }
+  const Packed3 x = load_packed(&b.position[k]) + v * dt;
   Row px, py, pz;
   unpack(x, px, py, pz);
   const Box& box = w.box;  // Box::wrap's common case, lane by lane
@@ -352,7 +362,7 @@ SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double dt, std::size_t k, 
                           _mm512_cmp_pd_mask(py, Row{} + box.hi.y, _CMP_LT_OQ);
   if (inside != 0xFFu) return false;
   store_packed(&b.position[k], x);
-  const Packed3 L = load_packed(&b.angular_momentum[k]);
+  if constexpr (Kick) store_packed(&b.velocity[k], v), store_packed(&b.angular_momentum[k], L);
   if (sphere != 0u) {
     // A sphere's one ball sits at its CM, and omega = L / I is known before the turn.
     const std::uint32_t* first = &b.first_ball[k];
@@ -404,8 +414,10 @@ SHEETFLOW_WIDE_HELPER bool place_eight_ball_pairs(World& w, std::size_t i, wide:
   Row px, py, pz;
   unpack(load_packed(&b.position[i]), px, py, pz);
   // place_balls chooses o_z axis or a rotation of the offset, so its product is not fused with the add.
-  const Row xa = px + unfused_product(oz_a, ax), ya = py + unfused_product(oz_a, ay), za = pz + unfused_product(oz_a, az);
-  const Row xb = px + unfused_product(oz_b, ax), yb = py + unfused_product(oz_b, ay), zb = pz + unfused_product(oz_b, az);
+  const Row xa = px + unfused_product(oz_a, ax), ya = py + unfused_product(oz_a, ay);
+  const Row za = pz + unfused_product(oz_a, az);
+  const Row xb = px + unfused_product(oz_b, ax), yb = py + unfused_product(oz_b, ay);
+  const Row zb = pz + unfused_product(oz_b, az);
   store_packed(&w.balls.position[first[0]],
                pack(__builtin_shufflevector(xa, xb, 0, 8, 1, 9, 2, 10, 3, 11),
                     __builtin_shufflevector(ya, yb, 0, 8, 1, 9, 2, 10, 3, 11),
@@ -442,10 +454,14 @@ SHEETFLOW_AVX512_FORM void store_eight_turns_wide(const TopRows& rows, std::size
 
 }  // namespace
 
+namespace {
+
+// drift_range, each body first kicked by h if Kick (kick_and_drift_range).
 // Positions are drifted at once; symmetric tops are turned a batch at a time (turn_tops), spheres in batches of
 // their own, other bodies two at a time by the splitting. Each body's derived state is computed from its new
 // state in registers: reading back what was just stored, in other widths, stalls the store-to-load forwarding.
-void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
+template <bool Kick>
+void drift_part(World& w, double h, double dt, std::size_t begin, std::size_t end) {
   auto& b = w.bodies;
   constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t waiting = none;  // an anisotropic body whose rotation waits for a partner
@@ -512,7 +528,7 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
       if (spheres.size + 8 > TopRows::kCapacity) flush(spheres, std::true_type{});
       if (tops.size + 8 > TopRows::kCapacity) flush(tops, std::false_type{});
       next_eight = i + 8;
-      if (drift_eight_wide(w, dt, i, spheres, tops)) {
+      if (drift_eight_wide<Kick>(w, h, dt, i, spheres, tops)) {
         if (spheres.size == TopRows::kCapacity) flush(spheres, std::true_type{});  // as queue() would
         if (tops.size == TopRows::kCapacity) flush(tops, std::false_type{});
         i += 7;
@@ -521,6 +537,7 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     }
 #endif
     if (b.inv_mass[i] == 0.0) continue;
+    if constexpr (Kick) kick_body(b, i, h, false);
     const Vec3 x = b.position[i] = w.box.wrap(b.position[i] + b.velocity[i] * dt);
     const Vec3& inv_i = b.inv_inertia[i];
     const Vec3& l = b.angular_momentum[i];
@@ -553,6 +570,26 @@ void drift_range(World& w, double dt, std::size_t begin, std::size_t end) {
     split_free_rotation(waiting_q, waiting_l, b.inv_inertia[waiting], dt);
     finish(waiting, waiting_q, waiting_l);
   }
+}
+
+}  // namespace
+
+void drift_range(World& w, double dt, std::size_t begin, std::size_t end) { drift_part<false>(w, 0.0, dt, begin, end); }
+
+void kick_and_drift_range(World& w, double h, double dt, std::size_t begin, std::size_t end) {
+  // One pass where eight bodies are taken at once (the AVX-512 form): each body's state read once. Otherwise two:
+  // one body's kick and drift in one pass were measured slower (one long dependency chain) or no faster
+  // (docs/PERFORMANCE.md, sessions 3 and 24). Each body is kicked and drifted on its own either way.
+  if (wide_simd_available()) return drift_part<true>(w, h, dt, begin, end);
+  kick_range(w.bodies, h, false, begin, end);
+  drift_range(w, dt, begin, end);
+}
+
+void kick_and_drift(World& w, double h, double dt, int threads, const BodySplit* split) {
+  const std::size_t n = w.bodies.size();
+  on_each_thread(threads, [&](const ThreadPart me) {
+    kick_and_drift_range(w, h, dt, part_begin(split, me, n), part_end(split, me, n));
+  });
 }
 
 void drift(World& w, double dt, int threads, const BodySplit* split) {

@@ -29,6 +29,12 @@ void drift(World& world, double dt, int threads = 1, const BodySplit* split = nu
 // The drift of bodies [begin, end) only, on the calling thread.
 void drift_range(World& world, double dt, std::size_t begin, std::size_t end);
 
+// kick(h) then drift(dt) of every mobile body (without refreshing omega: the drift sets it), the same bits as
+// the two calls. Threads as for kick.
+void kick_and_drift(World& world, double h, double dt, int threads = 1, const BodySplit* split = nullptr);
+// The same for bodies [begin, end) only, on the calling thread.
+void kick_and_drift_range(World& world, double h, double dt, std::size_t begin, std::size_t end);
+
 // The splitting R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2) of one body's free rotation by dt, whatever its
 // inertia (the general path of drift; exposed for tests).
 void split_free_rotation_step(Quat& q, Vec3& angular_momentum_body, const Vec3& inv_inertia, double dt);

@@ -61,10 +61,7 @@ void Simulation::step() {
   const double dt = options_.dt;
   const int threads = options_.threads;
   if (threads > 1 && options_.one_region_per_step) return step_in_one_region();
-  // Kick and drift stay separate passes: fused, each body's work becomes one long dependency chain and the
-  // core overlaps fewer bodies (measured slower, docs/PERFORMANCE.md).
-  kick(world_.bodies, 0.5 * dt, threads, false, &body_split_);
-  drift(world_, dt, threads, &body_split_);
+  kick_and_drift(world_, 0.5 * dt, dt, threads, &body_split_);
   if (has_balls()) list_.update(world_, threads, &body_split_);
   compute_forces(dt, world_.time + dt);
   kick(world_.bodies, 0.5 * dt, threads, /*refresh_angular_velocity=*/true, &body_split_);
@@ -91,8 +88,7 @@ void Simulation::step_in_one_region() {
     const ThreadPart me = this_thread_part();
     const std::size_t i0 = part_begin(&body_split_, me, n), i1 = part_end(&body_split_, me, n);
     // Kick and drift of this thread's bodies, then its balls' skin check.
-    kick_range(world_.bodies, 0.5 * dt, false, i0, i1);
-    drift_range(world_, dt, i0, i1);
+    kick_and_drift_range(world_, 0.5 * dt, dt, i0, i1);
     if (balls && list_.moved_beyond_half_skin(world_, ball_part_begin(&body_split_, me, nb),
                                               ball_part_end(&body_split_, me, nb)))
       moved.store(true, std::memory_order_relaxed);

@@ -1,7 +1,8 @@
 // Rows of eight doubles for the AVX-512 forms (parallel/wide_simd.hpp): 3-vectors and quaternions moved between
 // the state's arrays (x y z x y z ..., w x y z w x y z ...) and one row per component, by whole-vector loads and
-// shuffles. Each helper only moves values, so a loop written on these rows gives the bits of the scalar loop
-// that writes the same expressions per lane. Only reachable from AVX-512 forms (always inlined into them).
+// shuffles. The helpers move values, and the packed operators apply one operation lane by lane, so a loop written on
+// these rows gives the bits of the scalar loop with the same expressions per lane, the compiler fusing the same
+// multiply-adds (unfused_product where the scalar form's product stays apart). Always inlined into AVX-512 forms.
 #pragma once
 
 #include <cstdint>
@@ -93,7 +94,8 @@ SHEETFLOW_WIDE_HELPER Packed3 pack(Row x, Row y, Row z) {
   const Row a = __builtin_shufflevector(x, y, 0, 8, 0, 1, 9, 0, 2, 10);  // x0 y0 . x1 y1 . x2 y2
   const Row b = __builtin_shufflevector(x, y, 0, 3, 11, 0, 4, 12, 0, 5);  // . x3 y3 . x4 y4 . x5
   const Row c = __builtin_shufflevector(x, y, 13, 0, 6, 14, 0, 7, 15, 0);  // y5 . x6 y6 . x7 y7 .
-  return {{__builtin_shufflevector(a, z, 0, 1, 8, 3, 4, 9, 6, 7), __builtin_shufflevector(b, z, 10, 1, 2, 11, 4, 5, 12, 7),
+  return {{__builtin_shufflevector(a, z, 0, 1, 8, 3, 4, 9, 6, 7),
+           __builtin_shufflevector(b, z, 10, 1, 2, 11, 4, 5, 12, 7),
            __builtin_shufflevector(c, z, 0, 13, 2, 3, 14, 5, 6, 15)}};
 }
 
