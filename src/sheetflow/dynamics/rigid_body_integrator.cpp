@@ -34,57 +34,41 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 
 #if SHEETFLOW_WIDE_SIMD
 // The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
-// with I1 = I2: kick_body's operations on each lane. Returns false, having changed nothing, otherwise.
-SHEETFLOW_WIDE_HELPER bool kick_eight(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
+// with I1 = I2 and, where omega is refreshed, spheres: kick_body's operations on each lane. Returns false, having
+// changed nothing, otherwise. (A top's omega, L/I1 + L3 (1/I3 - 1/I1) axis, is left to kick_body outside the
+// AVX-512 form: the sums of products the compiler fuses there depend on what it inlines, which differs between
+// builds, and a derived omega must be the one the state file's reader computes.)
+SHEETFLOW_AVX512_FORM bool kick_eight_wide(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
   using namespace wide;
   const Row inv_mass = load_row(&b.inv_mass[k]);
   const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
   Row ix, iy, iz;
   unpack(inv_i, ix, iy, iz);
-  if ((_mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ)) != 0xFFu)
-    return false;
+  unsigned kicked = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ);
+  if (refresh_angular_velocity) kicked &= _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ);
+  if (kicked != 0xFFu) return false;
   store_packed(&b.velocity[k], load_packed(&b.velocity[k]) + load_packed(&b.force[k]) * spread(inv_mass * h));
   const Packed3 L = load_packed(&b.angular_momentum[k]) + load_packed(&b.torque[k]) * h;
   store_packed(&b.angular_momentum[k], L);
-  if (!refresh_angular_velocity) return true;
-  // top_angular_velocity on each lane: L / I1 for a sphere, else L / I1 + L3 (1/I3 - 1/I1) axis.
-  const auto sphere = static_cast<__mmask8>(_mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ));
-  if (sphere == 0xFFu) {
-    store_packed(&b.angular_velocity[k], spread(ix) * L);
-    return true;
-  }
-  Row lx, ly, lz, ax, ay, az;
-  unpack(L, lx, ly, lz);
-  unpack(load_packed(&b.axis[k]), ax, ay, az);
-  const Row spin = (iz - ix) * (lx * ax + ly * ay + lz * az);
-  const Row wx = ix * lx + spin * ax, wy = ix * ly + spin * ay, wz = ix * lz + spin * az;
-  store_packed(&b.angular_velocity[k],
-               pack(_mm512_mask_mov_pd(wx, sphere, ix * lx), _mm512_mask_mov_pd(wy, sphere, ix * ly),
-                    _mm512_mask_mov_pd(wz, sphere, ix * lz)));
+  if (refresh_angular_velocity) store_packed(&b.angular_velocity[k], spread(ix) * L);  // a sphere's L / I
   return true;
 }
+#endif
 
-// kick_range in the AVX-512 form: eight bodies at a time where kick_eight takes them, the others one by one.
-SHEETFLOW_AVX512_FORM void kick_range_wide(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin,
-                                           std::size_t end) {
+// Eight bodies at a time where kick_eight_wide takes them (the AVX-512 form), the others one by one.
+void kick_range(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end) {
+#if SHEETFLOW_WIDE_SIMD
+  const bool wide = wide_simd_available();
+#endif
   for (std::size_t k = begin; k < end;) {
-    if (k + 8 <= end && kick_eight(b, h, refresh_angular_velocity, k)) {
+#if SHEETFLOW_WIDE_SIMD
+    if (wide && k + 8 <= end && kick_eight_wide(b, h, refresh_angular_velocity, k)) {
       k += 8;
       continue;
     }
+#endif
     for (const std::size_t stop = std::min(end, k + 8); k < stop; ++k)
       if (b.inv_mass[k] != 0.0) kick_body(b, k, h, refresh_angular_velocity);
-  }
-}
-#endif
-
-void kick_range(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end) {
-#if SHEETFLOW_WIDE_SIMD
-  if (wide_simd_available()) return kick_range_wide(b, h, refresh_angular_velocity, begin, end);
-#endif
-  for (std::size_t k = begin; k < end; ++k) {
-    if (b.inv_mass[k] == 0.0) continue;
-    kick_body(b, k, h, refresh_angular_velocity);
   }
 }
 
@@ -346,7 +330,7 @@ SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double h, double dt, std::
       _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(ball_count, _mm256_set1_epi32(1));
   if (sphere != 0u && sphere != 0xFFu) return false;
   Packed3 v = load_packed(&b.velocity[k]), L = load_packed(&b.angular_momentum[k]);
-  if constexpr (Kick) {  // kick_eight's operations
+  if constexpr (Kick) {  // kick_eight_wide's operations
     v = v + load_packed(&b.force[k]) * spread(inv_mass * h);
     L = L + load_packed(&b.torque[k]) * h;
   } else {
@@ -430,9 +414,10 @@ SHEETFLOW_WIDE_HELPER bool place_eight_ball_pairs(World& w, std::size_t i, wide:
 }
 
 // What the turn of rows k .. k + 7 gives, into bodies body[k] .. body[k] + 7 (consecutive): q and the axis, and for
-// tops (not Isotropic) omega and the balls.
+// tops (not Isotropic) omega and, where place_eight_ball_pairs takes them, the balls. Returns false if the tops'
+// balls are left to place_balls (outside the AVX-512 form, whose fused products could differ from it).
 template <bool Isotropic>
-SHEETFLOW_AVX512_FORM void store_eight_turns_wide(const TopRows& rows, std::size_t k, World& w) {
+SHEETFLOW_AVX512_FORM bool store_eight_turns_wide(const TopRows& rows, std::size_t k, World& w) {
   using namespace wide;
   auto& b = w.bodies;
   const std::uint32_t i = rows.body[k];
@@ -440,14 +425,11 @@ SHEETFLOW_AVX512_FORM void store_eight_turns_wide(const TopRows& rows, std::size
               load_row(rows.qz + k));
   const Row ax = load_row(rows.ax + k), ay = load_row(rows.ay + k), az = load_row(rows.az + k);
   store_packed(&b.axis[i], pack(ax, ay, az));
-  if constexpr (!Isotropic) {
+  if constexpr (Isotropic) {
+    return true;
+  } else {
     store_packed(&b.angular_velocity[i], pack(load_row(rows.wx + k), load_row(rows.wy + k), load_row(rows.wz + k)));
-    if (place_eight_ball_pairs(w, i, ax, ay, az)) return;
-    for (std::size_t l = 0; l < 8; ++l) {
-      const std::size_t r = k + l;
-      place_balls(w, i + l, b.position[i + l], Quat{rows.qw[r], rows.qx[r], rows.qy[r], rows.qz[r]},
-                  Vec3{rows.ax[r], rows.ay[r], rows.az[r]});
-    }
+    return place_eight_ball_pairs(w, i, ax, ay, az);
   }
 }
 #endif
@@ -493,7 +475,11 @@ void drift_part(World& w, double h, double dt, std::size_t begin, std::size_t en
       // Eight consecutive bodies, all turned by the series: stored at once.
       if (wide && k + 8 <= rows.size && rows.body[k + 7] == i + 7 &&
           std::all_of(rows.small + k, rows.small + k + 8, [](double s) { return s != 0.0; })) {
-        store_eight_turns_wide<decltype(isotropic)::value>(rows, k, w);
+        if (!store_eight_turns_wide<decltype(isotropic)::value>(rows, k, w)) {
+          for (std::size_t l = k; l < k + 8; ++l)
+            place_balls(w, rows.body[l], b.position[rows.body[l]], Quat{rows.qw[l], rows.qx[l], rows.qy[l], rows.qz[l]},
+                        Vec3{rows.ax[l], rows.ay[l], rows.az[l]});
+        }
         k += 7;
         continue;
       }
