@@ -30,8 +30,6 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
   if (refresh_angular_velocity) b.angular_velocity[i] = angular_velocity_from(q, inv_i, b.angular_momentum[i]);
 }
 
-}  // namespace
-
 #if SHEETFLOW_WIDE_SIMD
 // The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
 // with I1 = I2 and, where omega is refreshed, spheres: kick_body's operations on each lane. Returns false, having
@@ -54,6 +52,8 @@ SHEETFLOW_AVX512_FORM bool kick_eight_wide(Bodies& b, double h, bool refresh_ang
   return true;
 }
 #endif
+
+}  // namespace
 
 // Eight bodies at a time where kick_eight_wide takes them (the AVX-512 form), the others one by one.
 void kick_range(Bodies& b, double h, bool refresh_angular_velocity, std::size_t begin, std::size_t end) {
@@ -433,10 +433,6 @@ SHEETFLOW_AVX512_FORM bool store_eight_turns_wide(const TopRows& rows, std::size
   }
 }
 #endif
-
-}  // namespace
-
-namespace {
 
 // drift_range, each body first kicked by h if Kick (kick_and_drift_range).
 // Positions are drifted at once; symmetric tops are turned a batch at a time (turn_tops), spheres in batches of
