@@ -31,6 +31,16 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 }
 
 #if SHEETFLOW_WIDE_SIMD
+// The inverse masses and principal inverse inertias (rows) of bodies [k, k + 8), and whether all eight are mobile
+// with I1 = I2 (the bodies the eight-at-a-time paths take).
+SHEETFLOW_WIDE_HELPER bool eight_mobile_tops(const Bodies& b, std::size_t k, wide::Row& inv_mass, wide::Row& ix,
+                                             wide::Row& iy, wide::Row& iz) {
+  using namespace wide;
+  inv_mass = load_row(&b.inv_mass[k]);
+  unpack(load_packed(&b.inv_inertia[k]), ix, iy, iz);
+  return (_mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ)) == 0xFFu;
+}
+
 // The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
 // with I1 = I2 and, where omega is refreshed, spheres: kick_body's operations on each lane. Returns false, having
 // changed nothing, otherwise. (A top's omega, L/I1 + L3 (1/I3 - 1/I1) axis, is left to kick_body outside the
@@ -38,13 +48,9 @@ inline void kick_body(Bodies& b, std::size_t i, double h, bool refresh_angular_v
 // builds, and a derived omega must be the one the state file's reader computes.)
 SHEETFLOW_AVX512_FORM bool kick_eight_wide(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
   using namespace wide;
-  const Row inv_mass = load_row(&b.inv_mass[k]);
-  const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
-  Row ix, iy, iz;
-  unpack(inv_i, ix, iy, iz);
-  unsigned kicked = _mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ);
-  if (refresh_angular_velocity) kicked &= _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ);
-  if (kicked != 0xFFu) return false;
+  Row inv_mass, ix, iy, iz;
+  if (!eight_mobile_tops(b, k, inv_mass, ix, iy, iz)) return false;
+  if (refresh_angular_velocity && _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) != 0xFFu) return false;
   store_packed(&b.velocity[k], load_packed(&b.velocity[k]) + load_packed(&b.force[k]) * spread(inv_mass * h));
   const Packed3 L = load_packed(&b.angular_momentum[k]) + load_packed(&b.torque[k]) * h;
   store_packed(&b.angular_momentum[k], L);
@@ -319,13 +325,9 @@ SHEETFLOW_AVX512_FORM bool drift_eight_wide(World& w, double h, double dt, std::
                                             TopRows& tops) {
   using namespace wide;
   auto& b = w.bodies;
-  const Row inv_mass = load_row(&b.inv_mass[k]);
-  const Packed3 inv_i = load_packed(&b.inv_inertia[k]);
-  Row ix, iy, iz;
-  unpack(inv_i, ix, iy, iz);
+  Row inv_mass, ix, iy, iz;
+  if (!eight_mobile_tops(b, k, inv_mass, ix, iy, iz)) return false;
   const __m256i ball_count = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&b.ball_count[k]));
-  if ((_mm512_cmp_pd_mask(inv_mass, Row{}, _CMP_NEQ_UQ) & _mm512_cmp_pd_mask(ix, iy, _CMP_EQ_OQ)) != 0xFFu)
-    return false;
   const unsigned sphere =
       _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) & _mm256_cmpeq_epi32_mask(ball_count, _mm256_set1_epi32(1));
   if (sphere != 0u && sphere != 0xFFu) return false;
