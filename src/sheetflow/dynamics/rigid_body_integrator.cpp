@@ -42,19 +42,30 @@ SHEETFLOW_WIDE_HELPER bool eight_mobile_tops(const Bodies& b, std::size_t k, wid
 }
 
 // The half kick of bodies [k, k + 8) on their packed 3-vectors (parallel/wide_rows.hpp) if all eight are mobile
-// with I1 = I2 and, where omega is refreshed, spheres: kick_body's operations on each lane. Returns false, having
-// changed nothing, otherwise. (A top's omega, L/I1 + L3 (1/I3 - 1/I1) axis, is left to kick_body outside the
-// AVX-512 form: the sums of products the compiler fuses there depend on what it inlines, which differs between
-// builds, and a derived omega must be the one the state file's reader computes.)
+// with I1 = I2: kick_body's operations on each lane. Returns false, having changed nothing, otherwise.
 SHEETFLOW_AVX512_FORM bool kick_eight_wide(Bodies& b, double h, bool refresh_angular_velocity, std::size_t k) {
   using namespace wide;
   Row inv_mass, ix, iy, iz;
   if (!eight_mobile_tops(b, k, inv_mass, ix, iy, iz)) return false;
-  if (refresh_angular_velocity && _mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ) != 0xFFu) return false;
   store_packed(&b.velocity[k], load_packed(&b.velocity[k]) + load_packed(&b.force[k]) * spread(inv_mass * h));
   const Packed3 L = load_packed(&b.angular_momentum[k]) + load_packed(&b.torque[k]) * h;
   store_packed(&b.angular_momentum[k], L);
-  if (refresh_angular_velocity) store_packed(&b.angular_velocity[k], spread(ix) * L);  // a sphere's L / I
+  if (!refresh_angular_velocity) return true;
+  const auto sphere = static_cast<__mmask8>(_mm512_cmp_pd_mask(iz, ix, _CMP_EQ_OQ));
+  if (sphere == 0xFFu) {
+    store_packed(&b.angular_velocity[k], spread(ix) * L);  // a sphere's L / I
+    return true;
+  }
+  // top_angular_velocity on each lane, its multiply-adds written out as there; a sphere's lane L / I.
+  Row lx, ly, lz, ax, ay, az;
+  unpack(L, lx, ly, lz);
+  unpack(load_packed(&b.axis[k]), ax, ay, az);
+  const Row spin = (iz - ix) * mul_add(lz, az, mul_add(lx, ax, ly * ay));
+  const Row wx = ix * lx, wy = ix * ly, wz = ix * lz;
+  store_packed(&b.angular_velocity[k],
+               pack(_mm512_mask_mov_pd(mul_add(spin, ax, wx), sphere, wx),
+                    _mm512_mask_mov_pd(mul_add(spin, ay, wy), sphere, wy),
+                    _mm512_mask_mov_pd(mul_add(spin, az, wz), sphere, wz)));
   return true;
 }
 #endif

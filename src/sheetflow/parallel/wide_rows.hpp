@@ -37,6 +37,21 @@ SHEETFLOW_WIDE_HELPER void transpose(const Vec3Lanes (&v)[8], Row& x, Row& y, Ro
   z = __builtin_shufflevector(z03, z47, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
+// a * b, rounded on its own: never fused with an add that follows (a multiply-add), where the scalar form's
+// product is kept apart (by a select between it and another value, say).
+SHEETFLOW_WIDE_HELPER Row unfused_product(Row a, Row b) {
+  return _mm512_maskz_mul_round_pd(0xFF, a, b, _MM_FROUND_CUR_DIRECTION);
+}
+
+// mul_add (world.hpp) on rows: fused where the build's target has multiply-adds, else a rounded product and a sum.
+SHEETFLOW_WIDE_HELPER Row mul_add(Row a, Row b, Row c) {
+#ifdef __FMA__
+  return _mm512_fmadd_pd(a, b, c);
+#else
+  return unfused_product(a, b) + c;
+#endif
+}
+
 // Eight consecutive doubles.
 SHEETFLOW_WIDE_HELPER Row load_row(const double* at) {
   Row v;
@@ -46,11 +61,6 @@ SHEETFLOW_WIDE_HELPER Row load_row(const double* at) {
 
 SHEETFLOW_WIDE_HELPER void store_row(double* at, Row v) { std::memcpy(at, &v, sizeof v); }
 
-// a * b, rounded on its own: never fused with an add that follows (a multiply-add), where the scalar form's
-// product is kept apart (by a select between it and another value, say).
-SHEETFLOW_WIDE_HELPER Row unfused_product(Row a, Row b) {
-  return _mm512_maskz_mul_round_pd(0xFF, a, b, _MM_FROUND_CUR_DIRECTION);
-}
 
 // Eight consecutive 3-vectors as they lie in memory: three rows of x y z x y z x y | z x y z ... .
 struct Packed3 {

@@ -55,10 +55,24 @@ struct Wall {
 // body carries it in its body (principal) frame.
 inline bool has_axisymmetric_inertia(const Vec3& inv_inertia) { return inv_inertia.x == inv_inertia.y; }
 
-// The symmetric top's (I1 = I2) omega from its world body axis: L / I1 + L3 (1/I3 - 1/I1) axis (rad/s).
+// a b + c: one fused multiply-add where the build's target has it, else a rounded product and a sum. Written out
+// where a value must have the same bits in every compiled form (the compiler's own fusing depends on what it
+// inlines, which differs between builds).
+inline double mul_add(double a, double b, double c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
+// The symmetric top's (I1 = I2) omega from its world body axis: L / I1 + L3 (1/I3 - 1/I1) axis (rad/s). Its
+// multiply-adds written out (mul_add), as the integrator's eight-at-a-time kick has them.
 inline Vec3 top_angular_velocity(const Vec3& axis, const Vec3& inv_inertia, const Vec3& L) {
-  if (inv_inertia.z == inv_inertia.x) return inv_inertia.x * L;  // a sphere: the same value, without the axis
-  return inv_inertia.x * L + ((inv_inertia.z - inv_inertia.x) * dot(L, axis)) * axis;
+  const double ia = inv_inertia.x;
+  if (inv_inertia.z == ia) return ia * L;  // a sphere: the same value, without the axis
+  const double spin = (inv_inertia.z - ia) * mul_add(L.z, axis.z, mul_add(L.x, axis.x, L.y * axis.y));
+  return {mul_add(spin, axis.x, ia * L.x), mul_add(spin, axis.y, ia * L.y), mul_add(spin, axis.z, ia * L.z)};
 }
 
 // omega = R(q) I^-1 L_body; for I1 = I2, L_world / I1 + L3 (1/I3 - 1/I1) axis with L3 = L_world . axis (rad/s).
