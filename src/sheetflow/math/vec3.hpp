@@ -5,6 +5,17 @@
 
 namespace sheetflow {
 
+// a b + c: one fused multiply-add where the build's target has it, else a rounded product and a sum. Written out
+// where a value must have the same bits in every compiled form (the compiler's own fusing depends on what it
+// inlines, which differs between builds).
+inline double mul_add(double a, double b, double c) {
+#ifdef __FMA__
+  return std::fma(a, b, c);
+#else
+  return a * b + c;
+#endif
+}
+
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
 

@@ -43,7 +43,7 @@ SHEETFLOW_WIDE_HELPER Row unfused_product(Row a, Row b) {
   return _mm512_maskz_mul_round_pd(0xFF, a, b, _MM_FROUND_CUR_DIRECTION);
 }
 
-// mul_add (world.hpp) on rows: fused where the build's target has multiply-adds, else a rounded product and a sum.
+// mul_add (math/vec3.hpp) on rows: fused where the build's target has multiply-adds, else a rounded product and a sum.
 SHEETFLOW_WIDE_HELPER Row mul_add(Row a, Row b, Row c) {
 #ifdef __FMA__
   return _mm512_fmadd_pd(a, b, c);
@@ -60,7 +60,6 @@ SHEETFLOW_WIDE_HELPER Row load_row(const double* at) {
 }
 
 SHEETFLOW_WIDE_HELPER void store_row(double* at, Row v) { std::memcpy(at, &v, sizeof v); }
-
 
 // Eight consecutive 3-vectors as they lie in memory: three rows of x y z x y z x y | z x y z ... .
 struct Packed3 {

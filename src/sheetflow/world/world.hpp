@@ -55,17 +55,6 @@ struct Wall {
 // body carries it in its body (principal) frame.
 inline bool has_axisymmetric_inertia(const Vec3& inv_inertia) { return inv_inertia.x == inv_inertia.y; }
 
-// a b + c: one fused multiply-add where the build's target has it, else a rounded product and a sum. Written out
-// where a value must have the same bits in every compiled form (the compiler's own fusing depends on what it
-// inlines, which differs between builds).
-inline double mul_add(double a, double b, double c) {
-#ifdef __FMA__
-  return std::fma(a, b, c);
-#else
-  return a * b + c;
-#endif
-}
-
 // The symmetric top's (I1 = I2) omega from its world body axis: L / I1 + L3 (1/I3 - 1/I1) axis (rad/s). Its
 // multiply-adds written out (mul_add), as the integrator's eight-at-a-time kick has them.
 inline Vec3 top_angular_velocity(const Vec3& axis, const Vec3& inv_inertia, const Vec3& L) {
