@@ -15,6 +15,7 @@
 
 #include "../testing/scene.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 #include "sheetflow/world/world_builder.hpp"
 
 namespace sheetflow {
@@ -80,9 +81,18 @@ void move_bodies(World& w, std::mt19937_64& rng, double max_step) {
   update_derived_state(w);
 }
 
-TEST(NeighbourList, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
+// Runs a test body with the AVX-512 forms on or off (where the processor has them), then restores the switch.
+class NeighbourListSearchForms : public ::testing::Test {
+ protected:
+  void TearDown() override { use_wide_simd(was_on_); }
+  bool was_on_ = wide_simd_available();
+};
+
+TEST_F(NeighbourListSearchForms, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
   std::size_t total_pairs = 0, boundary_pairs = 0;
-  for (const unsigned seed : {1u, 2u, 3u, 4u, 5u}) {
+  for (const unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u, 9u, 10u}) {
+    // Odd seeds in the build's own search, even ones in the AVX-512 form where the processor has it.
+    use_wide_simd(seed % 2 == 0);
     std::mt19937_64 rng(seed);
     const World w = random_mixture(rng);
     NeighbourList list;
@@ -114,10 +124,55 @@ TEST(NeighbourList, EqualsTheBruteForceSearchOnRandomPeriodicMixtures) {
         ++boundary_pairs;
     }
   }
-  std::printf("brute force: %zu pairs over 5 configurations, %zu of them across a periodic face\n", total_pairs,
+  std::printf("brute force: %zu pairs over 10 configurations, %zu of them across a periodic face\n", total_pairs,
               boundary_pairs);
-  EXPECT_GT(total_pairs, 500u);
-  EXPECT_GT(boundary_pairs, 50u);
+  EXPECT_GT(total_pairs, 1000u);
+  EXPECT_GT(boundary_pairs, 100u);
+}
+
+TEST_F(NeighbourListSearchForms, TheWideSearchListsTheSamePairs) {
+  if (!wide_simd_supported()) GTEST_SKIP() << "no AVX-512 here: the build's search is the only one";
+  // Pairs of balls whose surfaces are the skin apart to within a few units in the last place, in every direction
+  // and across the periodic faces (some of them fixed): where a search rounding otherwise would decide otherwise.
+  World w = testing::empty_world({0.0, 0.0, 0.0}, {12.0 * r, 12.0 * r, 40.0 * r});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 400; ++k) {
+    BodyInit a, b;
+    a.position = {12.0 * r * u(rng), 12.0 * r * u(rng), 4.0 * r + 32.0 * r * u(rng)};
+    const double phi = 2.0 * pi * u(rng), c = 2.0 * u(rng) - 1.0, s = std::sqrt(1.0 - c * c);
+    const double rb = k % 2 == 0 ? r : 0.7 * r, cut = r + rb + skin;
+    const double apart = cut * (1.0 + 1e-16 * static_cast<double>(k % 9 - 4));
+    b.position = w.box.wrap(a.position + apart * Vec3{s * std::cos(phi), s * std::sin(phi), c});
+    a.frozen = k % 7 == 0;
+    b.frozen = k % 5 == 0;
+    add_body(w, CompositeShape::sphere(r), 2650.0, a);
+    add_body(w, CompositeShape::sphere(rb), 2650.0, b);
+  }
+  update_derived_state(w);
+  std::vector<BallPair> found[2];
+  for (const bool wide : {false, true}) {
+    use_wide_simd(wide);
+    NeighbourList list;
+    list.configure(w, skin, r);
+    list.rebuild(w);
+    expect_well_formed(w, list);
+    found[wide] = list_pairs(list);
+  }
+  std::size_t close = 0, listed_close = 0;
+  for (std::size_t k = 0; k < w.balls.size(); k += 2) {
+    const double cut = w.balls.radius[k] + w.balls.radius[k + 1] + skin;
+    const double gap2 = norm2(w.box.minimum_image(w.balls.position[k + 1] - w.balls.position[k])) / (cut * cut);
+    if (std::abs(gap2 - 1.0) < 1e-15 && !(w.bodies.frozen(k) && w.bodies.frozen(k + 1))) {
+      ++close;
+      const BallPair p{static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k + 1)};
+      listed_close += std::binary_search(found[0].begin(), found[0].end(), p);
+    }
+  }
+  EXPECT_GT(close, 250u) << "pairs within an ulp or so of the listing distance";
+  EXPECT_GT(listed_close, 50u) << "some listed";
+  EXPECT_LT(listed_close, close - 50u) << "some not";
+  EXPECT_EQ(found[0], found[1]);
 }
 
 TEST(NeighbourList, ListsForEachWallTheMobileBallsWithinTheSkinOfIt) {

@@ -6,13 +6,16 @@
 #include <stdexcept>
 
 #include "sheetflow/parallel/thread_part.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 
 namespace sheetflow {
 
 void NeighbourList::configure(const World& w, double skin, double max_radius) {
   if (!(skin > 0.0)) throw std::invalid_argument("neighbour skin must be positive");
   skin_ = skin;
-  cells_.configure(w.box, 2.0 * max_radius + skin, 2);
+  // Half-size cells scan fewer balls one at a time; whole-range cells give the AVX-512 search longer runs of them
+  // (eight at a time), which is quicker there (docs/PERFORMANCE.md, session 32). The same list either way.
+  cells_.configure(w.box, 2.0 * max_radius + skin, wide_simd_available() ? 1 : 2);
   a_.clear();
   b_.clear();
   spring_.clear();
@@ -58,68 +61,51 @@ bool NeighbourList::update(const World& w, int threads, const BodySplit* split) 
 void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i1, std::vector<std::uint32_t>& out_a,
                                std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const {
   const auto& balls = w.balls;
-  const Vec3* pos = balls.position.data();
-  const double* radius = balls.radius.data();
-  const std::uint32_t* body = balls.body.data();
-  const std::uint32_t* items = cells_.items().data();
-  const Vec3* item_position = item_position_.data();
-  const double* item_radius = item_radius_.data();
-  const std::uint32_t* item_body = item_body_.data();
-  const std::uint8_t* item_frozen = item_frozen_.data();
   const PeriodicImage image = w.box.image();
+  const bool wide = wide_simd_available();
   out_a.clear();
   out_b.clear();
   for (std::uint32_t i = i0; i < i1; ++i) {
-    const std::uint32_t body_i = body[i];
-    const bool frozen_i = w.bodies.frozen(body_i);
-    const Vec3 pi = pos[i];
-    const double ri = radius[i];
+    SearchingBall s;
+    s.ball = i, s.body = balls.body[i], s.frozen = w.bodies.frozen(s.body);
+    s.position = balls.position[i], s.radius = balls.radius[i];
     int cx, cy, cz;
-    cells_.coords(cells_.cell_of(w.box, pi), cx, cy, cz);
-    // The neighbour cells' ranges of items, and room for all of them: each item is then written to the next
-    // free slot and kept or not without a branch (half the items are j < i, and whether one is kept is a coin
-    // toss no predictor learns). Cells along x are consecutive in the items: a row of the stencil is one range,
-    // or two where it wraps round the periodic x.
-    int ranges = 0;
-    std::uint32_t range_begin[kMaxRanges], range_end[kMaxRanges];
+    cells_.coords(cells_.cell_of(w.box, s.position), cx, cy, cz);
+    // The neighbour cells' runs of items. Cells along x are consecutive in the items: a row of the stencil is
+    // one run, or two where it wraps round the periodic x.
+    StencilRuns runs;
     std::size_t total = 0;
     const int nx = cells_.nx(), ny = cells_.ny(), around = cells_.stencil();
-    const auto add_range = [&](int first_cell, int last_cell) {
-      range_begin[ranges] = cells_.start(first_cell);
-      range_end[ranges] = cells_.start(last_cell + 1);
-      total += range_end[ranges] - range_begin[ranges];
-      ++ranges;
+    const auto add_run = [&](int first_cell, int last_cell) {
+      runs.begin[runs.count] = cells_.start(first_cell);
+      runs.end[runs.count] = cells_.start(last_cell + 1);
+      total += runs.end[runs.count] - runs.begin[runs.count];
+      ++runs.count;
     };
     for (int z = std::max(cz - around, 0); z <= std::min(cz + around, cells_.nz() - 1); ++z) {
       for (int dy = -around; dy <= around; ++dy) {
         const int y = (cy + dy + ny) % ny;
         const int x0 = cx - around, x1 = cx + around;  // nx >= 2 around + 1: each cell once
         if (x0 < 0) {
-          add_range(cells_.cell_index(x0 + nx, y, z), cells_.cell_index(nx - 1, y, z));
-          add_range(cells_.cell_index(0, y, z), cells_.cell_index(x1, y, z));
+          add_run(cells_.cell_index(x0 + nx, y, z), cells_.cell_index(nx - 1, y, z));
+          add_run(cells_.cell_index(0, y, z), cells_.cell_index(x1, y, z));
         } else if (x1 >= nx) {
-          add_range(cells_.cell_index(x0, y, z), cells_.cell_index(nx - 1, y, z));
-          add_range(cells_.cell_index(0, y, z), cells_.cell_index(x1 - nx, y, z));
+          add_run(cells_.cell_index(x0, y, z), cells_.cell_index(nx - 1, y, z));
+          add_run(cells_.cell_index(0, y, z), cells_.cell_index(x1 - nx, y, z));
         } else {
-          add_range(cells_.cell_index(x0, y, z), cells_.cell_index(x1, y, z));
+          add_run(cells_.cell_index(x0, y, z), cells_.cell_index(x1, y, z));
         }
       }
     }
-    if (candidates.size() < total) candidates.resize(total);
+    if (candidates.size() < total + kWideSimdLanes) candidates.resize(total + kWideSimdLanes);
     std::uint32_t* kept = candidates.data();
-    std::size_t n = 0;
-    for (int r = 0; r < ranges; ++r) {
-      for (std::uint32_t k = range_begin[r]; k < range_end[r]; ++k) {
-        const std::uint32_t j = items[k];
-        const double cut = ri + item_radius[k] + skin_;
-        // j > i, another body, not both frozen, surfaces closer than the skin: all tested, none skipped.
-        const bool keep = static_cast<int>(j > i) & static_cast<int>(item_body[k] != body_i) &
-                          static_cast<int>(!(frozen_i && item_frozen[k] != 0)) &
-                          static_cast<int>(norm2(image(item_position[k] - pi)) < cut * cut);
-        kept[n] = j;
-        n += keep;
-      }
-    }
+#if SHEETFLOW_WIDE_SIMD
+    const std::size_t n = wide ? keep_neighbours_wide(items_, runs, s, skin_, image, kept)
+                               : keep_neighbours(items_, runs, s, skin_, image, kept);
+#else
+    (void)wide;
+    const std::size_t n = keep_neighbours(items_, runs, s, skin_, image, kept);
+#endif
     std::sort(kept, kept + n);
     out_a.insert(out_a.end(), n, i);
     out_b.insert(out_b.end(), kept, kept + n);
@@ -131,16 +117,15 @@ void NeighbourList::find_pairs(const World& w, std::uint32_t i0, std::uint32_t i
 void NeighbourList::begin_rebuild(const World& w, std::size_t parts) {
   cells_.bin(w.box, w.balls.position);
   const std::vector<std::uint32_t>& items = cells_.items();
-  item_position_.resize(items.size());
-  item_radius_.resize(items.size());
-  item_body_.resize(items.size());
-  item_frozen_.resize(items.size());
+  items_.resize(items.size());
   for (std::size_t k = 0; k < items.size(); ++k) {
     const std::uint32_t j = items[k];
-    item_position_[k] = w.balls.position[j];
-    item_radius_[k] = w.balls.radius[j];
-    item_body_[k] = w.balls.body[j];
-    item_frozen_[k] = w.bodies.frozen(w.balls.body[j]) ? 1 : 0;
+    const Vec3 p = w.balls.position[j];
+    items_.x[k] = p.x, items_.y[k] = p.y, items_.z[k] = p.z;
+    items_.radius[k] = w.balls.radius[j];
+    items_.ball[k] = j;
+    items_.body[k] = w.balls.body[j];
+    items_.frozen[k] = w.bodies.frozen(w.balls.body[j]) ? 1 : 0;
   }
   if (part_a_.size() < parts) {
     part_a_.resize(parts);
@@ -314,20 +299,23 @@ void NeighbourList::list_foreign_bodies(const World& w, std::size_t parts, const
   for (std::size_t k = 0; k < keys; ++k) foreign_split_[k] = split_cut(*split, k, parts, n, nb);
   foreign_.resize(split ? parts : 0);
   const auto& body = w.balls.body;
+  // Each part's foreign bodies marked, then collected in body order: sorted and each once, without sorting the
+  // thousands of pair ends that name them.
+  foreign_mark_.assign(n, 0);
   for (std::size_t t = 0; t < foreign_.size(); ++t) {
     const std::size_t i0 = foreign_split_[t], i1 = foreign_split_[t + 1];
     const std::size_t b0 = foreign_split_[parts + 1 + t], b1 = foreign_split_[parts + 2 + t];
     std::vector<std::uint32_t>& out = foreign_[t];
     out.clear();
-    const auto add = [&](std::uint32_t ball) {
-      if (body[ball] < i0 || body[ball] >= i1) out.push_back(body[ball]);
-    };
-    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) add(a_[p]), add(b_[p]);
+    const auto mark = [&](std::uint32_t ball) { foreign_mark_[body[ball]] = 1; };
+    for (std::size_t p = cuts_[t]; p < cuts_[t + 1]; ++p) mark(a_[p]), mark(b_[p]);
     for (const auto& near : wall_balls_)
       for (const std::uint32_t ball : near)
-        if (ball >= b0 && ball < b1) add(ball);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+        if (ball >= b0 && ball < b1) mark(ball);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (foreign_mark_[i] != 0 && (i < i0 || i >= i1)) out.push_back(static_cast<std::uint32_t>(i));
+      foreign_mark_[i] = 0;
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sheetflow/contact/cell_list.hpp"
+#include "sheetflow/contact/neighbour_scan.hpp"
 #include "sheetflow/parallel/body_split.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
 #include "sheetflow/world/world.hpp"
@@ -93,15 +94,8 @@ class NeighbourList {
                   std::vector<std::uint32_t>& out_b, std::vector<std::uint32_t>& candidates) const;
   friend struct CheckpointAccess;  // io/checkpoint.cpp: exact save and restore
 
-  // Item ranges a ball's search scans at most: two per row of the 5 x 5 stencil's 5 layers.
-  static constexpr int kMaxRanges = 2 * 5 * 5;
   CellList cells_;
-  // The binned balls' positions, radii, bodies and frozen flags in the cells' item order: the pair search reads
-  // each cell's balls in a row instead of from all over the ball arrays.
-  std::vector<Vec3> item_position_;
-  std::vector<double> item_radius_;
-  std::vector<std::uint32_t> item_body_;
-  std::vector<std::uint8_t> item_frozen_;
+  BinnedBalls items_;  // the binned balls in the cells' item order
   double skin_ = 0.0;
   std::vector<std::uint32_t> a_, b_;
   std::vector<Vec3> spring_;
@@ -120,6 +114,7 @@ class NeighbourList {
   std::vector<std::pair<std::size_t, std::size_t>> cut_spans_;  // [part]: bodies its pairs touch
   std::vector<std::vector<std::uint32_t>> foreign_;  // [part]: bodies outside it that it touches
   std::vector<std::size_t> foreign_split_;           // body then ball cuts of the split cuts_, foreign_ are for
+  std::vector<std::uint8_t> foreign_mark_;           // scratch of list_foreign_bodies: [body]
   // foreign_ and foreign_split_ for the current cuts_ and `split`.
   void list_foreign_bodies(const World& world, std::size_t parts, const BodySplit* split);
   // Were cuts_ and foreign_ made for this team and `split` (its cuts as they are now)?
