@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "sheetflow/math/vec3.hpp"
+
 namespace sheetflow {
 
 // c* = (1 − c − c²/3)^(−5/2) (eq. 2.11, as printed); c the slab's solid concentration. Finite for c below
@@ -41,7 +43,10 @@ struct GrainDrag {
     quadratic = half_rho_area * 0.4;
   }
   double factor(double slip_speed_m_per_s, double correction) const {
-    return correction * (stokes + intermediate * std::sqrt(slip_speed_m_per_s) + quadratic * slip_speed_m_per_s);
+    // Written out with mul_add (fused where the build's target has it), in the pattern the compiler had fused:
+    // the same bits in every build and in the AVX-512 form of the first fluid pass.
+    return correction *
+           mul_add(slip_speed_m_per_s, quadratic, mul_add(intermediate, std::sqrt(slip_speed_m_per_s), stokes));
   }
 };
 

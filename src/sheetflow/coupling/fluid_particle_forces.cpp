@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <numbers>
 #include <sstream>
@@ -11,15 +12,85 @@
 
 #include "sheetflow/coupling/drag_law.hpp"
 #include "sheetflow/parallel/thread_part.hpp"
+#include "sheetflow/parallel/wide_rows.hpp"
+#include "sheetflow/parallel/wide_simd.hpp"
 
 namespace sheetflow {
+namespace {
+
+// Body i's CM slab and drag factor β (kg/s) from its slip against that slab's u at the start of the step; a body
+// above the column (z >= top) has the top slab's u and no concentration correction. The slip speed written out
+// with mul_add, in the pattern the compiler had fused, so that the eight-at-a-time form below gives the same
+// bits in every build.
+void slab_and_drag(const Bodies& b, const GrainDrag* drag, const double* u, const double* correction, double dz,
+                   std::size_t n, double top, std::size_t i, std::size_t* slab, double* beta) {
+  const double z = b.position[i].z;
+  const std::size_t k = slab_of(z, dz, n);
+  const Vec3 v = b.velocity[i];
+  const double sx = u[k] - v.x, sy = 0.0 - v.y, sz = 0.0 - v.z;
+  slab[i] = k;
+  beta[i] = drag[i].factor(std::sqrt(mul_add(sz, sz, mul_add(sx, sx, sy * sy))), z >= top ? 1.0 : correction[k]);
+}
+
+#if SHEETFLOW_WIDE_SIMD
+static_assert(sizeof(GrainDrag) == 3 * sizeof(double), "three constants a body, read as packed 3-vectors");
+
+// slab_and_drag of bodies [i0, i0 + 8 m) in the AVX-512 form, eight at a time, for as many whole eights as
+// [i0, i1) holds; returns where it stopped. Each lane does slab_and_drag's operations (slab_of: 0 unless z > 0,
+// else floor(z / dz) up to n - 1), so the same bits (WideSimd tests).
+SHEETFLOW_AVX512_FORM std::size_t slabs_and_drag_wide(const Bodies& b, const GrainDrag* drag, const double* u,
+                                                      const double* correction, double dz, std::size_t n, double top,
+                                                      std::size_t i0, std::size_t i1, std::size_t* slab, double* beta) {
+  using wide::Row;
+  const Row zero{}, one = Row{} + 1.0, last = Row{} + static_cast<double>(n - 1),
+                    slabs = Row{} + static_cast<double>(n);
+  const Row dz_row = Row{} + dz, top_row = Row{} + top;
+  std::size_t i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    Row px, py, pz, vx, vy, vz, stokes, intermediate, quadratic;
+    wide::unpack(wide::load_packed(&b.position[i]), px, py, pz);
+    wide::unpack(wide::load_packed(&b.velocity[i]), vx, vy, vz);
+    wide::Packed3 constants;
+    std::memcpy(constants.r, &drag[i].stokes, sizeof constants.r);
+    wide::unpack(constants, stokes, intermediate, quadratic);
+    const Row below = _mm512_maskz_roundscale_pd(0xFF, pz / dz_row, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    Row k = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(below, slabs, _CMP_GE_OQ), below, last);
+    k = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(pz, zero, _CMP_GT_OQ), zero, k);
+    const __m512i slab_index = _mm512_cvttpd_epi64(k);
+    const Row u_k = _mm512_mask_i64gather_pd(zero, 0xFF, slab_index, u, 8);
+    const Row c_k = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(pz, top_row, _CMP_GE_OQ),
+                                         _mm512_mask_i64gather_pd(zero, 0xFF, slab_index, correction, 8), one);
+    const Row sx = u_k - vx, sy = zero - vy, sz = zero - vz;
+    const Row speed =
+        _mm512_maskz_sqrt_pd(0xFF, wide::mul_add(sz, sz, wide::mul_add(sx, sx, wide::unfused_product(sy, sy))));
+    const Row factor =
+        wide::mul_add(speed, quadratic, wide::mul_add(intermediate, _mm512_maskz_sqrt_pd(0xFF, speed), stokes));
+    _mm512_storeu_si512(slab + i, slab_index);
+    wide::store_row(beta + i, wide::unfused_product(c_k, factor));
+  }
+  return i;
+}
+#endif
+
+// slab_and_drag of bodies [i0, i1), eight at a time where the processor has AVX-512.
+void slabs_and_drag(const Bodies& b, const GrainDrag* drag, const double* u, const double* correction, double dz,
+                    std::size_t n, double top, std::size_t i0, std::size_t i1, std::size_t* slab, double* beta) {
+  std::size_t i = i0;
+#if SHEETFLOW_WIDE_SIMD
+  if (wide_simd_available()) i = slabs_and_drag_wide(b, drag, u, correction, dz, n, top, i0, i1, slab, beta);
+#endif
+  for (; i < i1; ++i) slab_and_drag(b, drag, u, correction, dz, n, top, i, slab, beta);
+}
+
+}  // namespace
 
 FluidCoupling::FluidCoupling(FluidColumn column, FreeStream free_stream, const CouplingSettings& s)
     : column_(std::move(column)), free_stream_(std::move(free_stream)), s_(s) {
   if (!(s_.added_mass_coefficient >= 0.0))
     throw std::invalid_argument("added_mass_coefficient must be >= 0 (0.5 for spheres)");
   if (!(s_.concentration_cap > 0.0 && s_.concentration_cap < 0.79))
-    throw std::invalid_argument("concentration_cap must be in (0, 0.79): c* = (1 - c - c^2/3)^(-5/2) diverges at 0.791");
+    throw std::invalid_argument(
+        "concentration_cap must be in (0, 0.79): c* = (1 - c - c^2/3)^(-5/2) diverges at 0.791");
   const std::size_t n = column_.slabs();
   raw_c_.assign(n, 0.0);
   source_.assign(n, 0.0);
@@ -64,7 +135,8 @@ void FluidCoupling::prepare_exchange(World& w, double t, double dt, int threads)
   Bodies& b = w.bodies;
   if (d_n_.size() != b.size()) throw std::logic_error("FluidCoupling::exchange before attach");
   const std::size_t n = column_.slabs();
-  pressure_gradient_ = dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
+  pressure_gradient_ =
+      dt > 0.0 ? free_stream_.mean_acceleration_m_per_s2(t - dt, t) : free_stream_.acceleration_m_per_s2(t);
   beta_.resize(b.size());
   slab_.resize(b.size());
   // Each thread sums its contiguous part of the bodies into its own slab sums; the parts are then added in
@@ -126,17 +198,15 @@ bool FluidCoupling::forces_part(World& w, double t, double dt, const ThreadPart&
   const auto first_pass = [&](std::size_t i0, std::size_t i1, double* source, double* inertia, double* drag,
                               double* inertia_up, double* drag_up) {
     if (interpolate) return first_pass_interpolated(w, i0, i1, source, inertia, drag, inertia_up, drag_up);
+    slabs_and_drag(b, drag_of_.data(), u.data(), correction_.data(), dz, n, top, i0, i1, slab_.data(), beta_.data());
     for (std::size_t i = i0; i < i1; ++i) {
-      const std::size_t k = slab_of(b.position[i].z, dz, n);
+      const std::size_t k = slab_[i];
       // A grain above the column (while a bed dropped from higher up settles) is in water that the column
       // does not model: it feels buoyancy, the pressure gradient, and dilute drag and added mass against the
       // top slab's flow, and adds nothing to the column's concentration or momentum (docs/MODEL.md).
       const bool above = b.position[i].z >= top;
-      const Vec3 slip = Vec3{u[k], 0.0, 0.0} - b.velocity[i];
-      const double beta = drag_of_[i].factor(norm(slip), above ? 1.0 : correction_[k]);
+      const double beta = beta_[i];
       const double alpha = rho * b.volume[i] * cm;
-      slab_[i] = k;
-      beta_[i] = beta;
       if (above && !b.frozen(i)) {
         b.force[i] += Vec3{rho * b.volume[i] * pressure_gradient_, 0.0, 0.0} - w.gravity * (rho * b.volume[i]);
         continue;
