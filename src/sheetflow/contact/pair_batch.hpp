@@ -187,11 +187,16 @@ SHEETFLOW_AVX512_FORM std::size_t fill_touching_wide(const World& w, const std::
     // Lanes past the end read ball 0 (a masked load's zero); their test is dropped.
     const auto lanes = static_cast<__mmask8>((1u << m) - 1u);
     const __m256i iv = _mm256_maskz_loadu_epi32(lanes, first + p), jv = _mm256_maskz_loadu_epi32(lanes, second + p);
-    alignas(32) std::uint32_t i[8], j[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(i), iv), _mm256_store_si256(reinterpret_cast<__m256i*>(j), jv);
     WideRow cix, ciy, ciz, cjx, cjy, cjz;
-    load_transposed(pos, i, cix, ciy, ciz);
-    load_transposed(pos, j, cjx, cjy, cjz);
+    if (m == 8) {  // the balls' indices read from the list as they lie: loads, not moves out of iv and jv
+      load_transposed(pos, first + p, cix, ciy, ciz);
+      load_transposed(pos, second + p, cjx, cjy, cjz);
+    } else {
+      alignas(32) std::uint32_t i[8], j[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(i), iv), _mm256_store_si256(reinterpret_cast<__m256i*>(j), jv);
+      load_transposed(pos, i, cix, ciy, ciz);
+      load_transposed(pos, j, cjx, cjy, cjz);
+    }
     // PeriodicImage and norm2 written out on rows of eight (nearbyint: rounding in the current mode, quietly).
     WideRow dx = cjx - cix, dy = cjy - ciy;
     const WideRow dz = cjz - ciz;
